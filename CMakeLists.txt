@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.16)
+project(RevisedDelaunay VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: CGAL is unusably slow in Debug. Tests re-enable
+# assertions themselves (test/CMakeLists.txt).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RD_BUILD_TESTS "Build the tests" ON)
+option(RD_BUILD_EXAMPLES "Build the examples and command-line tools" ON)
+option(RD_BUILD_BENCHMARKS "Build the Google Benchmark suite (if found)" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# --- the header-only library ------------------------------------------------
+add_library(RevisedDelaunay INTERFACE)
+add_library(RevisedDelaunay::RevisedDelaunay ALIAS RevisedDelaunay)
+target_include_directories(RevisedDelaunay INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(RevisedDelaunay INTERFACE cxx_std_17)
+target_link_libraries(RevisedDelaunay INTERFACE CGAL::CGAL Eigen3::Eigen)
+target_compile_definitions(RevisedDelaunay INTERFACE CGAL_EIGEN3_ENABLED)
+
+# --- install and package config ---------------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/RevisedDelaunay DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS RevisedDelaunay EXPORT RevisedDelaunayTargets)
+install(EXPORT RevisedDelaunayTargets
+  NAMESPACE RevisedDelaunay::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/RevisedDelaunay)
+configure_package_config_file(cmake/RevisedDelaunayConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/RevisedDelaunayConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/RevisedDelaunay)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/RevisedDelaunayConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/RevisedDelaunayConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/RevisedDelaunayConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/RevisedDelaunay)
+
+# --- CGAL's sample data (Debian's libcgal-demo), unpacked once ------------------
+set(RD_CGAL_DATA_ARCHIVE /usr/share/doc/libcgal-dev/data.tar.gz)
+set(RD_DATA_DIR ${CMAKE_BINARY_DIR}/data)
+set(RD_DATA_FILES data/meshes/femur.off data/meshes/sphere.off data/meshes/elephant.off
+                  data/meshes/head.off data/images/liver.inr.gz)
+if(NOT EXISTS ${RD_DATA_DIR}/meshes/femur.off)
+  if(EXISTS ${RD_CGAL_DATA_ARCHIVE})
+    execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${RD_CGAL_DATA_ARCHIVE} ${RD_DATA_FILES}
+                    WORKING_DIRECTORY ${CMAKE_BINARY_DIR} RESULT_VARIABLE rd_untar)
+    if(NOT rd_untar EQUAL 0)
+      message(WARNING "Could not unpack CGAL's sample data from ${RD_CGAL_DATA_ARCHIVE}")
+    endif()
+  else()
+    message(WARNING "${RD_CGAL_DATA_ARCHIVE} not found: install libcgal-demo for the sample data")
+  endif()
+endif()
+
+set(RD_WARNINGS -Wall -Wextra)
+
+if(RD_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(RD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(RD_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()
