@@ -1,0 +1,74 @@
+// Shared by the command-line tools: progress on stderr and option parsing.
+// (Printing lives here, never in the library.)
+#ifndef REVISED_DELAUNAY_EXAMPLES_CLI_COMMON_H
+#define REVISED_DELAUNAY_EXAMPLES_CLI_COMMON_H
+
+#include <RevisedDelaunay/Errors.h>
+#include <RevisedDelaunay/Mesher_visitor.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+namespace rd_cli {
+
+/// Prints each stage and its progress to stderr; stays quiet when asked.
+struct Stderr_progress_visitor : RevisedDelaunay::Default_mesher_visitor
+{
+  std::string tool;
+  bool quiet = false;
+  std::string prefix;  // e.g. the algorithm's name
+
+  void on_stage_begin(const char* stage)
+  {
+    if(!quiet)
+      std::cerr << "[" << tool << "] " << prefix << stage << " ..." << std::endl;
+  }
+  void on_stage_end(const char* stage, double seconds)
+  {
+    if(!quiet)
+      std::cerr << "[" << tool << "] " << prefix << stage << ": " << seconds << " s" << std::endl;
+  }
+  void on_progress(const char* stage, std::size_t done, std::size_t total)
+  {
+    if(!quiet && total > 0)
+      std::cerr << "[" << tool << "] " << prefix << stage << " " << (100 * done / total) << "%\r" << std::flush;
+  }
+  void on_notice(const std::string& text)
+  {
+    if(!quiet)
+      std::cerr << "[" << tool << "] note: " << text << std::endl;
+  }
+};
+
+/// Parses a whole-string integer, or throws naming the option.
+inline long parse_int(const std::string& option, const std::string& value)
+{
+  char* end = nullptr;
+  const long v = std::strtol(value.c_str(), &end, 10);
+  if(value.empty() || *end != '\0')
+    throw RevisedDelaunay::Input_error(RevisedDelaunay::Input_error_kind::invalid_parameter,
+                                       option + " expects an integer, got '" + value + "'");
+  return v;
+}
+
+inline double parse_double(const std::string& option, const std::string& value)
+{
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if(value.empty() || *end != '\0')
+    throw RevisedDelaunay::Input_error(RevisedDelaunay::Input_error_kind::invalid_parameter,
+                                       option + " expects a number, got '" + value + "'");
+  return v;
+}
+
+/// Thrown for a command line that does not parse: the tool prints its usage.
+struct Usage_error : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+} // namespace rd_cli
+
+#endif // REVISED_DELAUNAY_EXAMPLES_CLI_COMMON_H
