@@ -49,10 +49,17 @@ install(FILES
 set(RD_CGAL_DATA_ARCHIVE /usr/share/doc/libcgal-dev/data.tar.gz)
 set(RD_DATA_DIR ${CMAKE_BINARY_DIR}/data)
 set(RD_DATA_FILES data/meshes/femur.off data/meshes/sphere.off data/meshes/elephant.off
-                  data/meshes/head.off data/images/liver.inr.gz)
-if(NOT EXISTS ${RD_DATA_DIR}/meshes/femur.off)
+                  data/meshes/head.off data/meshes/ellipsoid.off data/meshes/blobby.off
+                  data/images/liver.inr.gz)
+set(rd_missing_data "")
+foreach(f ${RD_DATA_FILES})
+  if(NOT EXISTS ${CMAKE_BINARY_DIR}/${f})
+    list(APPEND rd_missing_data ${f})
+  endif()
+endforeach()
+if(rd_missing_data)
   if(EXISTS ${RD_CGAL_DATA_ARCHIVE})
-    execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${RD_CGAL_DATA_ARCHIVE} ${RD_DATA_FILES}
+    execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${RD_CGAL_DATA_ARCHIVE} ${rd_missing_data}
                     WORKING_DIRECTORY ${CMAKE_BINARY_DIR} RESULT_VARIABLE rd_untar)
     if(NOT rd_untar EQUAL 0)
       message(WARNING "Could not unpack CGAL's sample data from ${RD_CGAL_DATA_ARCHIVE}")

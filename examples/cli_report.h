@@ -201,8 +201,11 @@ inline std::string json_string(const std::string& s)
   return out + "\"";
 }
 
+// Sum of the stage times; unavailable when the caller recorded none.
 inline double total_seconds(const Quality_report& r)
 {
+  if(r.stage_times.empty())
+    return Quality_report::unavailable;
   double s = 0;
   for(const Stage_time& t : r.stage_times)
     s += t.seconds;

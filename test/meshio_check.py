@@ -5,9 +5,9 @@ usage: meshio_check.py FILE NPOINTS NTETS NTRIANGLES
 
 Checks the number of points, of tetrahedra and of triangles; that every
 tetrahedron has positive volume (so the index base and the vertex order
-survived); and, when triangles are present, that they bound the tets with
-outward orientation (divergence theorem: sum over triangles of
-p0 . (p1 x p2) / 6 equals the total tet volume). meshio's TetGen reader reads
+survived); and, when triangles are present, that they are exactly the
+boundary faces of the tets, each oriented outward (its tet's fourth vertex
+behind it). meshio's TetGen reader reads
 .node/.ele only, so for .node the .face file is parsed here (the format is
 "<#faces> <#markers>" then "<index> <a> <b> <c> [marker]", base of .node).
 Exits 0 on success, 1 with a message otherwise.
@@ -45,8 +45,13 @@ def main():
         sys.exit(2)
     path = sys.argv[1]
     want_points, want_tets, want_tris = (int(a) for a in sys.argv[2:5])
+    # Name the reader: meshio would otherwise try ANSYS first for .msh.
+    readers = {".mesh": "medit", ".vtu": "vtu", ".msh": "gmsh", ".node": "tetgen"}
+    reader = readers.get(pathlib.Path(path).suffix)
+    if reader is None:
+        fail(f"no reader for this extension (expected one of {', '.join(readers)})")
     try:
-        mesh = meshio.read(path)
+        mesh = meshio.read(path, file_format=reader)
     except Exception as e:  # any reader failure is a failed check
         fail(f"meshio cannot read it: {e!r}")
 
@@ -78,11 +83,24 @@ def main():
             fail(f"{int(np.sum(vol <= 0))} tetrahedra without positive volume")
         total = float(vol.sum())
     if len(tris) and len(tets):
-        q = points[tris]
-        enclosed = float(np.einsum("ij,ij->i", q[:, 0], np.cross(q[:, 1], q[:, 2])).sum()) / 6.0
-        if abs(enclosed - total) > 1e-9 * max(1.0, abs(total)):
-            fail(f"triangles enclose volume {enclosed}, tets have {total}: "
-                 "not the outward boundary")
+        # The triangles must be exactly the tets' boundary faces (faces of one
+        # tet only), each oriented with its tet's fourth vertex behind it.
+        faces = {}
+        for t in tets:
+            for i in range(4):
+                key = tuple(sorted(int(t[j]) for j in range(4) if j != i))
+                faces[key] = None if key in faces else int(t[i])
+        boundary = {k: apex for k, apex in faces.items() if apex is not None}
+        if len(boundary) != len(tris):
+            fail(f"{len(tris)} triangles but the tets have {len(boundary)} boundary faces")
+        for tri in tris:
+            key = tuple(sorted(int(v) for v in tri))
+            if key not in boundary:
+                fail(f"triangle {list(tri)} is not a boundary face of the tets")
+            p0, p1, p2 = points[tri]
+            behind = np.dot(np.cross(p1 - p0, p2 - p0), points[boundary[key]] - p0)
+            if not behind < 0:
+                fail(f"triangle {list(tri)} is not oriented outward")
 
     if path.endswith(".msh"):
         for group in ("boundary", "domain"):

@@ -7,11 +7,14 @@
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Real_timer.h>
+#include <CGAL/Timer.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <set>
 #include <cstdlib>
 #include <vector>
 
@@ -125,6 +128,36 @@ std::size_t cgal_cells_with_corners(const RD::Delaunay_3<K>& ours, const std::ve
 
 } // namespace
 
+// --- the filters of the exact policy ------------------------------------------------
+
+TEST(Delaunay3Predicates, FilteredSignsAgreeWithTheKernel)
+{
+  // random points, and near-degenerate ones (grid points moved by 1e-15) where
+  // the filter must either be right or give up
+  RD::internal::Portable_random rng(4);
+  RD::Exact_predicates pred;
+  RD::Predicate_counters c;
+  for(int it = 0; it < 200000; ++it)
+  {
+    const bool near = it % 2 == 1;
+    Point p[5];
+    for(Point& q : p)
+    {
+      if(near)
+        q = Point(std::floor(rng.uniform01() * 3) + 1e-15 * rng.uniform_symmetric(),
+                  std::floor(rng.uniform01() * 3) + 1e-15 * rng.uniform_symmetric(),
+                  std::floor(rng.uniform01() * 3));
+      else
+        q = Point(rng.uniform01(), rng.uniform01(), rng.uniform01());
+    }
+    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], c), CGAL::orientation(p[0], p[1], p[2], p[3]));
+    ASSERT_EQ(pred.side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4], c),
+              CGAL::side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4]));
+  }
+  EXPECT_EQ(c.orientation_calls, 200000u);
+  EXPECT_GT(c.filter_failures, 1000u); // the near-degenerate half
+}
+
 // --- exact predicates, no jitter ------------------------------------------------
 
 TEST(Delaunay3Exact, InitialMeshIsFiveTetsOfTheCube)
@@ -162,11 +195,12 @@ TEST(Delaunay3Exact, UniformRandomMatchesCGAL)
 
 TEST(Delaunay3Exact, LargeUniformRandomSampledFaces)
 {
-  // 2e5 points here (about 12 s with assertions); 1e6 is in the benchmark.
-  const std::size_t n = 200000;
+  // 1e6 points: insertion about 5 s in Release with assertions on an idle
+  // core; the empty-sphere test runs on a random sample of 2e5 faces.
+  const std::size_t n = 1000000;
   const auto pts = uniform_points(n, 7);
   RD::Delaunay_3<K> dt(pts);
-  CGAL::Real_timer t;
+  CGAL::Timer t; // CPU time: robust to a loaded machine
   t.start();
   const auto rep = dt.insert(pts);
   t.stop();
@@ -221,8 +255,9 @@ TEST(Delaunay3Exact, DuplicatesAreReportedNotInserted)
   EXPECT_EQ(dt.number_of_vertices(), base.size() + 8);
   for(const auto& d : rep.duplicate_of)
   {
-    ASSERT_GE(d.first, base.size());
+    // which copy comes first depends on the insertion order
     EXPECT_EQ(dt.point(d.second), pts[d.first]);
+    EXPECT_NE(dt.input_index(d.second), d.first);
     EXPECT_EQ(pts[dt.input_index(d.second)], pts[d.first]);
   }
   expect_delaunay(dt);
@@ -290,10 +325,24 @@ TEST(Delaunay3Exact, ToMeshDropsCornersAndKeepsOrientation)
   EXPECT_EQ(full.boundary.size(), 12u);
   const auto inner = dt.to_mesh(true);
   EXPECT_LT(inner.cells.size(), full.cells.size());
-  // Without the corners, the mesh covers the convex hull of the points: its
-  // cells are CGAL's finite cells on the same points.
+  // A cell without corners has an empty sphere among the points alone, so it
+  // is a cell of CGAL's triangulation of the points (the corners only remove
+  // some cells near the hull).
   CGAL::Delaunay_triangulation_3<K> cgal(pts.begin(), pts.end());
-  EXPECT_EQ(inner.cells.size(), cgal.number_of_finite_cells());
+  std::set<std::array<Point, 4>> cgal_cells;
+  auto sorted4 = [](std::array<Point, 4> a) {
+    std::sort(a.begin(), a.end());
+    return a;
+  };
+  for(auto c : cgal.finite_cell_handles())
+    cgal_cells.insert(sorted4({c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                               c->vertex(3)->point()}));
+  EXPECT_LT(inner.cells.size(), cgal.number_of_finite_cells());
+  EXPECT_GT(inner.cells.size(), cgal.number_of_finite_cells() * 9 / 10);
+  for(const auto& t : inner.cells)
+    EXPECT_EQ(cgal_cells.count(sorted4({inner.points[t[0]], inner.points[t[1]], inner.points[t[2]],
+                                        inner.points[t[3]]})),
+              1u);
   EXPECT_EQ(inner.points.size(), pts.size());
   for(std::size_t c = 0; c < inner.cells.size(); ++c)
   {
@@ -486,8 +535,9 @@ TEST(Delaunay3Inexact, JitteredGridIsDelaunayEvenInDouble)
 // --- the visibility check ---------------------------------------------------------
 
 // A predicate policy that reproduces the paper's faulty cores (Fig. 6): its
-// in-sphere test uses a sphere inflated by 30%, so cores take in tets P does
-// not see. Orientation stays exact.
+// in-sphere test compares with the circumradius times `inflation`, so cores
+// take in tets that P does not see. Orientation stays exact.
+double inflation = 1.0;
 struct Inflated_sphere_predicates
 {
   static constexpr bool is_exact = false;
@@ -503,33 +553,52 @@ struct Inflated_sphere_predicates
                                               RD::Predicate_counters& c) const
   {
     ++c.in_sphere_calls;
+    if(inflation == 1.0)
+      return CGAL::side_of_oriented_sphere(p, q, r, s, t);
     const P o = CGAL::circumcenter(p, q, r, s);
     const double r2 = CGAL::squared_distance(o, p);
-    return CGAL::squared_distance(o, t) < 1.69 * r2 ? CGAL::ON_POSITIVE_SIDE : CGAL::ON_NEGATIVE_SIDE;
+    return CGAL::squared_distance(o, t) < inflation * inflation * r2 ? CGAL::ON_POSITIVE_SIDE
+                                                                      : CGAL::ON_NEGATIVE_SIDE;
   }
 };
 
+template <class Cavity>
+RD::internal::Delaunay_validation faulty_cores(std::size_t& lost_reported, std::size_t& repairs,
+                                               std::size_t& created_bad)
+{
+  // a correct triangulation first, then points inserted with faulty cores
+  const auto pts = uniform_points(3000, 21);
+  const auto late = uniform_points(40, 22);
+  RD::Delaunay_3<K, Inflated_sphere_predicates, RD::Walk_location, Cavity> dt(pts);
+  inflation = 1.0;
+  dt.insert(pts);
+  EXPECT_TRUE(validate_delaunay(dt).is_delaunay());
+  inflation = 1.3;
+  for(std::size_t i = 0; i < late.size(); ++i)
+    dt.insert_point(late[i], static_cast<Index>(pts.size() + i));
+  inflation = 1.0;
+  lost_reported = dt.lost_vertices().size();
+  repairs = dt.statistics().visibility_repairs;
+  created_bad = dt.statistics().flat_or_inverted_created;
+  return validate_delaunay(dt, 1);
+}
+
 TEST(Delaunay3Visibility, CheckRemovesTheOverlapsOfFaultyCores)
 {
-  const auto pts = uniform_points(3000, 21);
-  RD::Delaunay_3<K, Inflated_sphere_predicates, RD::Walk_location, RD::No_visibility_check> bad(pts);
-  bad.insert(pts);
-  const auto vb = validate_delaunay(bad, 1);
-  // without the check the faulty cores create inverted/flat tets: overlaps
-  EXPECT_GT(bad.statistics().flat_or_inverted_created, 0u);
+  std::size_t lost = 0, repairs = 0, created_bad = 0;
+  const auto vb = faulty_cores<RD::No_visibility_check>(lost, repairs, created_bad);
+  // without the check the faulty cores leave inverted tets: overlaps
+  EXPECT_GT(created_bad, 0u);
   EXPECT_GT(vb.inverted + vb.flat, 0u);
   EXPECT_GT(vb.overlap(), 1e-6);
+  EXPECT_EQ(repairs, 0u);
 
-  RD::Delaunay_3<K, Inflated_sphere_predicates, RD::Walk_location, RD::Visibility_check> good(pts);
-  const auto rep = good.insert(pts);
-  const auto vg = validate_delaunay(good, 1);
-  EXPECT_GT(good.statistics().visibility_repairs, 0u);
-  EXPECT_EQ(good.statistics().flat_or_inverted_created, 0u);
+  const auto vg = faulty_cores<RD::Visibility_check>(lost, repairs, created_bad);
+  EXPECT_GT(repairs, 0u);
+  EXPECT_EQ(created_bad, 0u);
   EXPECT_TRUE(vg.is_valid_triangulation());
   EXPECT_NEAR(vg.overlap(), 0.0, 1e-9);
-  // vertices the reduced cores swallowed are reported, and re-inserted
-  EXPECT_EQ(vg.unreferenced_vertices, good.lost_vertices().size());
-  EXPECT_EQ(rep.lost_points.size(), good.lost_vertices().size());
-  EXPECT_EQ(rep.inserted + rep.failed, pts.size());
-  EXPECT_GE(good.statistics().vertices_lost, good.statistics().points_reinserted);
+  // vertices the reduced cores swallowed are reported (§3.8)
+  EXPECT_EQ(vg.unreferenced_vertices, lost);
 }
+

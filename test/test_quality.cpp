@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
-#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -255,6 +255,19 @@ TEST(Validity, NonConformingAndFoldedFacets)
   EXPECT_EQ(v.unused_vertices, 1u); // vertex 5
   EXPECT_FALSE(v.is_clean());
   EXPECT_EQ(v.boundary_facets, 6u);
+
+  // Above and below, the lower one inverted: the facet looks folded to the
+  // combinatorial check, and the boundary is inconsistently oriented along
+  // the three base edges (the lower side facets face inward).
+  Mesh::Cell lower = positive({0, 1, 2, 4});
+  std::swap(lower[0], lower[1]);
+  Mesh twisted = make_mesh(pts, {positive({0, 1, 2, 3}), lower});
+  v = check_validity(twisted);
+  EXPECT_EQ(v.inverted_cells, 1u);
+  EXPECT_EQ(v.folded_facets, 1u);
+  EXPECT_EQ(v.inconsistent_edges, 3u);
+  EXPECT_EQ(v.non_manifold_edges, 0u);
+  EXPECT_FALSE(v.boundary_is_closed_manifold());
 
   // Both above: the shared facet is folded (the cells overlap).
   Mesh folded = make_mesh(pts, {positive({0, 1, 2, 3}), positive({0, 1, 2, 5})});
@@ -524,11 +537,15 @@ TEST(Cost, HundredThousandTetsAndFemur)
 {
   const Mesh m = block(20, 20, 50); // 100,000 tets
   ASSERT_EQ(m.cells.size(), 100000u);
+  // CPU time, not wall time: the budget must hold on a loaded machine too.
+  std::clock_t c0 = std::clock();
   const Quality_report r = compute_quality_3(m, nullptr);
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   EXPECT_TRUE(r.validity.is_clean());
   EXPECT_EQ(r.mesh_volume, 20000.0);
-  std::cout << "[ measure  ] quality of 100k tets: " << r.quality_seconds << " s" << std::endl;
-  EXPECT_LT(r.quality_seconds, 1.0);
+  std::cout << "[ measure  ] quality of 100k tets: " << cpu << " s CPU, " << r.quality_seconds << " s wall"
+            << std::endl;
+  EXPECT_LT(cpu, 1.0);
 
   // The femur coned to its bbox centre is not a valid mesh (not star-shaped),
   // but it exercises the Hausdorff distance at full sample budget.
@@ -538,10 +555,14 @@ TEST(Cost, HundredThousandTetsAndFemur)
   for(auto v : femur.vertices())
     b += femur.point(v).bbox();
   const Mesh f = cone(femur, P((b.xmin() + b.xmax()) / 2, (b.ymin() + b.ymax()) / 2, (b.zmin() + b.zmax()) / 2));
+  c0 = std::clock();
   const Quality_report q = compute_quality_3(f, &femur);
-  std::cout << "[ measure  ] quality of femur cone with Hausdorff: " << q.quality_seconds << " s, "
-            << "sample spacing / diagonal " << q.hausdorff_sample_spacing / q.input_bbox_diagonal << std::endl;
-  EXPECT_LT(q.quality_seconds, 1.0);
+  const double femur_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  std::cout << "[ measure  ] quality of femur cone with Hausdorff: " << femur_cpu << " s CPU, " << q.quality_seconds
+            << " s wall, sample spacing / diagonal " << q.hausdorff_sample_spacing / q.input_bbox_diagonal
+            << std::endl;
+  EXPECT_LT(femur_cpu, 1.0);
+  EXPECT_LT(q.hausdorff_sample_spacing / q.input_bbox_diagonal, 0.01);
   EXPECT_EQ(q.facet_preservation, 1.0);
   EXPECT_LE(q.hausdorff_distance, 1e-9);
 }
@@ -740,6 +761,15 @@ TEST(Printing, Json)
   EXPECT_EQ(stages.items[1]["stage"].str, "carve");
   EXPECT_EQ(stages.items[1]["seconds"].num, 0.5);
   EXPECT_EQ(a["time"]["total_seconds"].num, 0.75);
+  // No stage recorded: no total either.
+  std::ostringstream empty;
+  print_quality_json(empty, {{"bare", compute_quality_3(block(1, 1, 1), nullptr)}});
+  Json_parser p2{empty.str()};
+  const Json e = p2.parse();
+  ASSERT_TRUE(p2.ok) << empty.str();
+  EXPECT_EQ(e["reports"].items.at(0)["time"]["total_seconds"].type, Json::null);
+  EXPECT_EQ(e["reports"].items.at(0)["time"]["stages"].type, Json::array);
+  EXPECT_EQ(e["reports"].items.at(0)["mesh"]["output_tets"].num, 5);
   // Every field of the list is present in every report.
   for(const Json* r : {&a, &b})
     for(const cli::Quality_field& f : cli::quality_fields())

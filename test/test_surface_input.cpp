@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -139,20 +140,26 @@ TEST_P(Surface_errors, names_the_problem)
   const Error_case& c = GetParam();
   const std::string path = test_file(c.file);
   Silence_check silence;
+  bool thrown = false;
+  RD::Input_error_kind kind{};
+  std::string what;
   try
   {
     RD::read_surface(path);
-    ADD_FAILURE() << c.file << " was accepted";
   }
   catch(const RD::Input_error& e)
   {
-    const std::string what = e.what();
-    EXPECT_EQ(int(e.kind()), int(c.kind)) << what;
-    EXPECT_NE(what.find("'" + path + "'"), std::string::npos) << "message does not name the file: " << what;
-    for(const std::string& part : c.message_parts)
-      EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
+    thrown = true;
+    kind = e.kind();
+    what = e.what();
   }
   EXPECT_EQ(silence.printed(), "");
+  ASSERT_TRUE(thrown) << c.file << " was accepted";
+  std::cout << "  message: " << what << '\n';
+  EXPECT_EQ(int(kind), int(c.kind)) << what;
+  EXPECT_NE(what.find("'" + path + "'"), std::string::npos) << "message does not name the file: " << what;
+  for(const std::string& part : c.message_parts)
+    EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
 }
 
 using K = RD::Input_error_kind;
@@ -163,14 +170,18 @@ INSTANTIATE_TEST_SUITE_P(all, Surface_errors,
     Error_case{"empty.off", K::empty_input, {"is empty", "no content"}},
     Error_case{"no_faces.off", K::empty_input, {"is empty", "no faces"}},
     Error_case{"garbage.off", K::unreadable_file, {"unreadable", "OFF"}},
-    Error_case{"garbage.obj", K::unreadable_file, {"unreadable", "OBJ"}},
-    Error_case{"garbage.stl", K::unreadable_file, {"unreadable", "STL"}},
+    Error_case{"garbage.obj", K::unreadable_file, {"unreadable", "OBJ", "unrecognized line"}},
+    Error_case{"garbage.stl", K::unreadable_file, {"unreadable", "neither ASCII STL", "binary STL"}},
     Error_case{"garbage.ply", K::unreadable_file, {"unreadable", "PLY"}},
+    Error_case{"truncated.stl", K::unreadable_file, {"unreadable", "announces 12 facets (684 bytes) but has 334 bytes"}},
     Error_case{"bad_index.off", K::unreadable_file, {"on line 10: face 3 refers to vertex 9 but there are only 4 vertices"}},
     Error_case{"nan_coordinate.off", K::non_finite_coordinates, {"non-finite", "'nan' on line 5"}},
+    Error_case{"inf_coordinate.obj", K::non_finite_coordinates, {"non-finite", "'-inf' on line 4"}},
     Error_case{"nan_coordinate.stl", K::non_finite_coordinates, {"non-finite coordinate at vertex"}},
     Error_case{"degenerate_face.off", K::degenerate_faces,
-               {"1 degenerate face", "degenerate (zero-area) face 5 (vertices 0, 1, 4)"}},
+               {"has a degenerate (zero-area) face 5 (vertices 0, 1, 4)"}},
+    Error_case{"repeated_vertex_face.off", K::degenerate_faces,
+               {"has a degenerate face 12 (vertices 0, 0, 1): it uses vertex 0 twice"}},
     Error_case{"open_cube.off", K::not_closed,
                {"is not closed: 8 border edges in 2 holes (first border edge between vertices"}},
     Error_case{"nonmanifold_edge.off", K::non_manifold, {"non-manifold", "edge (0,1) is shared by 4 faces"}},
@@ -231,6 +242,26 @@ TEST(Surface_input, inconsistently_oriented_face_is_reversed)
   expect_outward_unit_cube(sm);
   ASSERT_FALSE(report.notices.empty());
   EXPECT_NE(report.notices[0].find("reversed 1 face"), std::string::npos) << report.notices[0];
+}
+
+TEST(Surface_input, duplicate_vertices_are_merged_with_a_notice)
+{
+  RD::Surface_input_report report;
+  const RD::Surface_mesh_3 sm = RD::read_surface(test_file("cube_duplicate_vertex.off"), {}, &report);
+  expect_ready_for_meshing(sm);
+  expect_outward_unit_cube(sm);
+  ASSERT_EQ(report.notices.size(), 1u);
+  EXPECT_NE(report.notices[0].find("merged 1 duplicate vertex"), std::string::npos) << report.notices[0];
+}
+
+TEST(Surface_input, isolated_vertices_are_dropped_with_a_notice)
+{
+  RD::Surface_input_report report;
+  const RD::Surface_mesh_3 sm = RD::read_surface(test_file("cube_isolated_vertex.off"), {}, &report);
+  expect_ready_for_meshing(sm);
+  expect_outward_unit_cube(sm);
+  ASSERT_EQ(report.notices.size(), 1u);
+  EXPECT_NE(report.notices[0].find("removed 1 vertex used by no face"), std::string::npos) << report.notices[0];
 }
 
 TEST(Surface_input, report_is_reset_on_each_call)
@@ -379,6 +410,28 @@ TEST(Surface_input, prepare_surface_rejects_an_open_face_graph)
   {
     EXPECT_EQ(int(e.kind()), int(K::not_closed)) << e.what();
     EXPECT_NE(std::string(e.what()).find("3 border edges in 1 hole"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Surface_input, check_and_prepare_surface_rejects_a_nan_vertex)
+{
+  RD::Surface_mesh_3 sm;
+  const auto a = sm.add_vertex(Point(0, 0, 0)), b = sm.add_vertex(Point(1, 0, 0)),
+             c = sm.add_vertex(Point(0, 1, 0)), d = sm.add_vertex(Point(0, 0, std::nan("")));
+  sm.add_face(a, c, b);
+  sm.add_face(a, b, d);
+  sm.add_face(a, d, c);
+  sm.add_face(b, c, d);
+  ASSERT_TRUE(CGAL::is_closed(sm));
+  try
+  {
+    RD::check_and_prepare_surface(sm);
+    ADD_FAILURE() << "a NaN vertex was accepted";
+  }
+  catch(const RD::Input_error& e)
+  {
+    EXPECT_EQ(int(e.kind()), int(K::non_finite_coordinates)) << e.what();
+    EXPECT_NE(std::string(e.what()).find("non-finite coordinate at vertex 3"), std::string::npos) << e.what();
   }
 }
 

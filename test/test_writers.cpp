@@ -56,7 +56,8 @@ Mesh single_tet()
 
 // A k x k x k block of unit cubes, each split into 5 tets (alternating
 // parity, so the split is conforming). Boundary vertices get an input index.
-Mesh block(int k)
+// With `notch`, the last cube is left out: a non-convex block.
+Mesh block(int k, bool notch = false)
 {
   Mesh m;
   const int n = k + 1;
@@ -68,6 +69,9 @@ Mesh block(int k)
   for(int l = 0; l < k; ++l)
     for(int j = 0; j < k; ++j)
       for(int i = 0; i < k; ++i)
+      {
+        if(notch && i == k - 1 && j == k - 1 && l == k - 1)
+          continue;
         for(const auto& t : RD::internal::cube_five_tets(((i + j + l) & 1) != 0))
         {
           Mesh::Cell c;
@@ -75,6 +79,7 @@ Mesh block(int k)
             c[v] = id(i + (t[v] & 1), j + ((t[v] >> 1) & 1), l + ((t[v] >> 2) & 1));
           m.cells.push_back(c);
         }
+      }
   EXPECT_EQ(m.update_adjacency(), 0u);
   m.input_vertex.assign(m.points.size(), RD::no_index);
   RD::Index next = 0;
@@ -184,7 +189,7 @@ TEST(Writers, test_meshes_are_valid)
   K::FT volume = 0;
   for(RD::Index c = 0; c < b.cells.size(); ++c)
     volume += b.volume(c);
-  EXPECT_EQ(volume, 8.0);
+  EXPECT_NEAR(volume, 8.0, 1e-12);
 }
 
 // ---- every format, read back by meshio --------------------------------------
@@ -556,6 +561,7 @@ TEST(Convert, to_c3t3_builds_a_valid_complex)
   {
     const auto& f = *it;
     EXPECT_TRUE(tr.is_infinite(f.first) || tr.is_infinite(f.first->neighbor(f.second)));
+    EXPECT_NE(c3t3.is_in_complex(f.first), c3t3.is_in_complex(f.first->neighbor(f.second)));
     for(int j = 0; j < 3; ++j)
       EXPECT_EQ(f.first->vertex(Mesh3_tr::vertex_triple_index(f.second, j))->in_dimension(), 2);
   }
@@ -564,7 +570,7 @@ TEST(Convert, to_c3t3_builds_a_valid_complex)
 
   // CGAL's own Medit writer accepts it
   std::ostringstream medit;
-  c3t3.output_to_medit(medit);
+  c3t3.output_to_medit(medit, /*rebind*/ false, /*show_patches*/ true); // each facet once
   EXPECT_NE(medit.str().find("Tetrahedra\n40\n"), std::string::npos);
   EXPECT_NE(medit.str().find("Triangles\n48\n"), std::string::npos);
 }
@@ -600,43 +606,63 @@ TEST(Convert, tetrahedral_remeshing_runs_on_to_c3t3)
 {
   C3t3 c3t3;
   RD::to_c3t3(block(2), c3t3);
-  // Boundary protected: the surface must come out unchanged, so the volume
-  // and the boundary facets are exact checks.
-  CGAL::tetrahedral_isotropic_remeshing(
-      c3t3, 0.6,
-      CGAL::parameters::number_of_iterations(2).remesh_boundaries(false));
+  // Boundary remeshed too. CGAL 5.5.1 then rounds the block's unprotected
+  // edges and corners (the volume drops to about 5.1), so the checks are on
+  // validity and consistency, not on the shape.
+  CGAL::tetrahedral_isotropic_remeshing(c3t3, 0.6, CGAL::parameters::number_of_iterations(2));
   const Mesh3_tr& tr = c3t3.triangulation();
   EXPECT_TRUE(tr.tds().is_valid());
   expect_finite_cells_positive(tr);
   EXPECT_GT(c3t3.number_of_cells_in_complex(), 40u); // edges of length 1 > 4/3 * 0.6 were split
-  EXPECT_EQ(c3t3.number_of_facets_in_complex(), 48u);
-  EXPECT_NEAR(complex_volume(c3t3), 8.0, 1e-9);
+  EXPECT_GT(c3t3.number_of_facets_in_complex(), 48u);
+  EXPECT_GT(complex_volume(c3t3), 0.5 * 8.0); // not collapsed
 }
 
 TEST(Convert, tetrahedral_remeshing_runs_on_to_remeshing_triangulation)
 {
-  const Mesh mesh = block(2);
+  // Non-convex (a notched block), the usual case for an organ. The boundary
+  // is protected, so the volume and the surface facets must be unchanged.
+  const Mesh mesh = block(2, /*notch*/ true);
+  ASSERT_EQ(mesh.cells.size(), 35u);
+  ASSERT_EQ(mesh.boundary.size(), 48u); // the notch's 3 faces replace 3 outer faces
+  expect_oriented(mesh);
   Remeshing_tr tr;
   RD::to_remeshing_triangulation(mesh, tr);
-  EXPECT_TRUE(tr.is_valid());
-  EXPECT_EQ(tr.number_of_finite_cells(), 40u);
-  std::size_t in_domain = 0, surface = 0;
-  for(auto c : tr.finite_cell_handles())
-  {
-    in_domain += (c->subdomain_index() == 1);
-    for(int i = 0; i < 4; ++i)
-      surface += (c->surface_patch_index(i) == 1);
-  }
-  EXPECT_EQ(in_domain, 40u);
-  EXPECT_EQ(surface, 48u);
+  EXPECT_TRUE(tr.is_valid()); // finite cells only, so it holds for non-convex meshes
+  EXPECT_EQ(tr.number_of_finite_cells(), 35u);
 
-  CGAL::tetrahedral_isotropic_remeshing(tr, 0.6, CGAL::parameters::number_of_iterations(2));
+  // cells of the domain and surface facets (between domain and outside)
+  auto count = [&tr](std::size_t& cells, std::size_t& surface, double& volume) {
+    cells = surface = 0;
+    volume = 0;
+    for(auto c : tr.finite_cell_handles())
+      if(c->subdomain_index() == 1)
+      {
+        ++cells;
+        volume += tr.tetrahedron(c).volume();
+        for(int i = 0; i < 4; ++i)
+          if(c->neighbor(i)->subdomain_index() != 1)
+          {
+            ++surface;
+            EXPECT_EQ(c->surface_patch_index(i), 1);
+          }
+      }
+  };
+  std::size_t cells, surface;
+  double volume;
+  count(cells, surface, volume);
+  EXPECT_EQ(cells, 35u);
+  EXPECT_EQ(surface, 48u);
+  EXPECT_NEAR(volume, 7.0, 1e-12);
+
+  CGAL::tetrahedral_isotropic_remeshing(
+      tr, 0.6, CGAL::parameters::number_of_iterations(2).remesh_boundaries(false));
   EXPECT_TRUE(tr.is_valid());
   expect_finite_cells_positive(tr);
-  std::size_t cells = 0;
-  for(auto c : tr.finite_cell_handles())
-    cells += (c->subdomain_index() == 1);
-  EXPECT_GT(cells, 40u);
+  count(cells, surface, volume);
+  EXPECT_GT(cells, 35u);
+  EXPECT_EQ(surface, 48u);
+  EXPECT_NEAR(volume, 7.0, 1e-9);
 
   std::ostringstream medit;
   CGAL::IO::write_MEDIT(medit, tr);

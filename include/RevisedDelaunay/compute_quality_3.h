@@ -146,6 +146,8 @@ struct Quality_report
 };
 
 namespace internal {
+// Helpers of compute_quality_3, in their own namespace to avoid collisions.
+namespace cq {
 
 using Coords = std::array<double, 3>;
 
@@ -182,6 +184,7 @@ inline double enclosed_volume(const Surface_mesh_3& s, const Coords& origin)
   return six_v / 6;
 }
 
+} // namespace cq
 } // namespace internal
 
 /*!
@@ -277,7 +280,7 @@ Quality_report compute_quality_3(const Tetrahedral_mesh_3<GT>& mesh, const Surfa
   // --- against the input surface --------------------------------------------
   if(input != nullptr)
   {
-    using internal::Coords;
+    using internal::cq::Coords;
     const Surface_mesh_3& s = *input;
     r.input_available = true;
     r.input_vertices = s.number_of_vertices();
@@ -294,7 +297,7 @@ Quality_report compute_quality_3(const Tetrahedral_mesh_3<GT>& mesh, const Surfa
     for(Index v = 0; v < mesh.points.size(); ++v)
       if(used[v])
       {
-        positions.push_back(internal::coords(mesh.points[v]));
+        positions.push_back(internal::cq::coords(mesh.points[v]));
         if(v < mesh.input_vertex.size() && mesh.input_vertex[v] < tagged.size())
           tagged[mesh.input_vertex[v]] = true;
       }
@@ -303,7 +306,7 @@ Quality_report compute_quality_3(const Tetrahedral_mesh_3<GT>& mesh, const Surfa
     for(auto v : s.vertices())
     {
       bbox += s.point(v).bbox();
-      const Coords p = internal::coords(s.point(v));
+      const Coords p = internal::cq::coords(s.point(v));
       const bool tag = std::size_t(v.idx()) < tagged.size() && tagged[v.idx()];
       r.input_vertices_preserved += tag || std::binary_search(positions.begin(), positions.end(), p);
     }
@@ -319,10 +322,10 @@ Quality_report compute_quality_3(const Tetrahedral_mesh_3<GT>& mesh, const Surfa
       const auto& p1 = mesh.points[f.vertices[1]];
       const auto& p2 = mesh.points[f.vertices[2]];
       boundary_triples.push_back(
-          internal::sorted_triple(internal::coords(p0), internal::coords(p1), internal::coords(p2)));
+          internal::cq::sorted_triple(internal::cq::coords(p0), internal::cq::coords(p1), internal::cq::coords(p2)));
       auto to_point = [](const Coords& c) { return Surface_kernel::Point_3(c[0], c[1], c[2]); };
-      boundary_soup.emplace_back(to_point(internal::coords(p0)), to_point(internal::coords(p1)),
-                                 to_point(internal::coords(p2)));
+      boundary_soup.emplace_back(to_point(internal::cq::coords(p0)), to_point(internal::cq::coords(p1)),
+                                 to_point(internal::cq::coords(p2)));
     }
     std::sort(boundary_triples.begin(), boundary_triples.end());
     std::vector<internal::Hausdorff_triangle> input_soup;
@@ -337,7 +340,7 @@ Quality_report compute_quality_3(const Tetrahedral_mesh_3<GT>& mesh, const Surfa
       if(poly.size() == 3)
         r.input_facets_preserved += std::binary_search(
             boundary_triples.begin(), boundary_triples.end(),
-            internal::sorted_triple(internal::coords(poly[0]), internal::coords(poly[1]), internal::coords(poly[2])));
+            internal::cq::sorted_triple(internal::cq::coords(poly[0]), internal::cq::coords(poly[1]), internal::cq::coords(poly[2])));
     }
     if(r.input_vertices > 0)
       r.vertex_preservation = double(r.input_vertices_preserved) / double(r.input_vertices);
@@ -353,7 +356,7 @@ Quality_report compute_quality_3(const Tetrahedral_mesh_3<GT>& mesh, const Surfa
       {
         const Coords centre{(bbox.xmin() + bbox.xmax()) / 2, (bbox.ymin() + bbox.ymax()) / 2,
                             (bbox.zmin() + bbox.zmax()) / 2};
-        r.input_volume = internal::enclosed_volume(s, centre);
+        r.input_volume = internal::cq::enclosed_volume(s, centre);
         // An inward-oriented surface encloses the same volume.
         const double v = std::abs(r.input_volume);
         if(v > 0)

@@ -31,6 +31,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -65,21 +67,28 @@ struct Surface_input_report
 
 namespace internal {
 
-/// Sends std::cerr to a buffer while CGAL's readers run (they print some
-/// errors even when not verbose; the library must stay silent) and keeps the
-/// text for the error message. Not thread-safe, like std::cerr itself.
-class Cerr_capture
+/// Sends std::cerr and std::cout to buffers while CGAL's readers run (they
+/// print some errors even when not verbose, and the library must stay silent)
+/// and keeps the error text for the message. Not thread-safe, like the
+/// standard streams themselves.
+class Stream_capture
 {
 public:
-  Cerr_capture() : m_old(std::cerr.rdbuf(m_buffer.rdbuf())) {}
-  ~Cerr_capture() { std::cerr.rdbuf(m_old); }
-  Cerr_capture(const Cerr_capture&) = delete;
-  Cerr_capture& operator=(const Cerr_capture&) = delete;
-
-  /// The captured text on one line, without trailing blanks.
-  std::string text() const
+  Stream_capture()
+    : m_old_err(std::cerr.rdbuf(m_err.rdbuf())), m_old_out(std::cout.rdbuf(m_out.rdbuf()))
+  {}
+  ~Stream_capture()
   {
-    std::string s = m_buffer.str();
+    std::cerr.rdbuf(m_old_err);
+    std::cout.rdbuf(m_old_out);
+  }
+  Stream_capture(const Stream_capture&) = delete;
+  Stream_capture& operator=(const Stream_capture&) = delete;
+
+  /// The captured error text on one line, without trailing blanks.
+  std::string error_text() const
+  {
+    std::string s = m_err.str();
     std::replace(s.begin(), s.end(), '\n', ' ');
     while(!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
       s.pop_back();
@@ -87,8 +96,9 @@ public:
   }
 
 private:
-  std::ostringstream m_buffer;
-  std::streambuf* m_old;
+  std::ostringstream m_err, m_out;
+  std::streambuf* m_old_err;
+  std::streambuf* m_old_out;
 };
 
 inline std::string lower_extension(const std::string& path)
@@ -193,24 +203,34 @@ inline std::string diagnose_off(const std::string& path)
   return std::string();
 }
 
-/// True for an STL file that really holds zero facets (as opposed to text or
-/// bytes that CGAL's STL reader skipped over without complaint).
-inline bool is_valid_empty_stl(const std::string& path)
+/// Why an STL file holds no usable facets, or "" for a valid empty STL (an
+/// ASCII "solid" with no facet, or a binary file announcing zero facets).
+/// CGAL's STL reader skips unparsable content without saying why.
+inline std::string diagnose_stl(const std::string& path)
 {
   std::ifstream in(path, std::ios::binary);
-  std::string head(5, '\0');
+  std::string head;
   in >> head; // first word, skipping leading blanks
-  if(head == "solid")
-    return true;
-  // binary: 80-byte header and a facet count of zero, nothing more
-  const auto size = std::filesystem::file_size(path);
-  if(size != 84)
-    return false;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if(ec)
+    return "its size cannot be determined (" + ec.message() + ")";
+  if(size < 84)
+    return head == "solid" ? std::string()
+                           : "it is neither ASCII STL (no 'solid') nor binary STL (" +
+                               std::to_string(size) + " bytes, shorter than the 84-byte header)";
   in.clear();
   in.seekg(80);
-  unsigned char count[4] = {1, 1, 1, 1};
-  in.read(reinterpret_cast<char*>(count), 4);
-  return in && count[0] == 0 && count[1] == 0 && count[2] == 0 && count[3] == 0;
+  unsigned char c[4] = {0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(c), 4);
+  const std::uintmax_t count = c[0] | (std::uintmax_t(c[1]) << 8) | (std::uintmax_t(c[2]) << 16) |
+                               (std::uintmax_t(c[3]) << 24);
+  if(size == 84 + 50 * count)
+    return std::string(); // a consistent binary file
+  if(head == "solid")
+    return "it starts like ASCII STL but its facets cannot be parsed";
+  return "as binary STL it announces " + plural(count, "facet", "facets") + " (" +
+         std::to_string(84 + 50 * count) + " bytes) but has " + std::to_string(size) + " bytes";
 }
 
 /*! \brief Reads `path` as a polygon soup, telling a missing file, an unknown
@@ -249,16 +269,26 @@ void read_polygon_soup_checked(const std::string& path, PointRange& points,
   bool ok = false;
   std::string reader_says;
   {
-    Cerr_capture capture;
-    if(ext == ".off")
-      ok = CGAL::IO::read_OFF(path, points, polygons);
-    else if(ext == ".obj")
-      ok = CGAL::IO::read_OBJ(path, points, polygons);
-    else if(ext == ".stl")
-      ok = CGAL::IO::read_STL(path, points, polygons);
-    else
-      ok = CGAL::IO::read_PLY(path, points, polygons);
-    reader_says = capture.text();
+    Stream_capture capture;
+    try
+    {
+      if(ext == ".off")
+        ok = CGAL::IO::read_OFF(path, points, polygons);
+      else if(ext == ".obj") // verbose: its reasons land in the message
+        ok = CGAL::IO::read_OBJ(path, points, polygons, CGAL::parameters::verbose(true));
+      else if(ext == ".stl")
+        ok = CGAL::IO::read_STL(path, points, polygons);
+      else
+        ok = CGAL::IO::read_PLY(path, points, polygons);
+    }
+    catch(const std::exception& e) // e.g. a bad_alloc from an absurd count in a header
+    {
+      ok = false;
+      reader_says = e.what();
+    }
+    const std::string text = capture.error_text();
+    if(!text.empty())
+      reader_says += (reader_says.empty() ? "" : "; ") + text;
   }
   std::string format = ext.substr(1);
   std::transform(format.begin(), format.end(), format.begin(),
@@ -270,7 +300,9 @@ void read_polygon_soup_checked(const std::string& path, PointRange& points,
     if(!token.empty())
       throw Input_error(Input_error_kind::non_finite_coordinates,
                         label + " has a non-finite coordinate: " + token);
-    const std::string why = (ext == ".off") ? diagnose_off(path) : std::string();
+    const std::string why = (ext == ".off")   ? diagnose_off(path)
+                            : (ext == ".stl") ? diagnose_stl(path)
+                                              : std::string();
     throw Input_error(Input_error_kind::unreadable_file,
                       label + " is unreadable: it could not be parsed as " + format +
                         (why.empty() ? std::string() : ", " + why) +
@@ -279,9 +311,9 @@ void read_polygon_soup_checked(const std::string& path, PointRange& points,
   }
   if(polygons.empty())
   {
-    if(ext == ".stl" && !is_valid_empty_stl(path))
-      throw Input_error(Input_error_kind::unreadable_file,
-                        label + " is unreadable: it is neither ASCII nor binary STL");
+    const std::string why = (ext == ".stl") ? diagnose_stl(path) : std::string();
+    if(!why.empty())
+      throw Input_error(Input_error_kind::unreadable_file, label + " is unreadable: " + why);
     throw Input_error(Input_error_kind::empty_input,
                       label + " is empty: it has no faces (" +
                         plural(points.size(), "vertex", "vertices") + ")");
@@ -364,7 +396,7 @@ Surface_mesh_3 prepare_from_soup(PointRange& points, PolygonRange& polygons,
   if(merged != 0)
     report.notices.push_back(label + ": merged " +
                              plural(merged, "duplicate vertex", "duplicate vertices") +
-                             " (vertex indices below refer to the merged list)");
+                             " (vertex indices in later messages refer to the merged list)");
 
   check_degenerate_polygons(points, polygons, label);
   const bool consistent = check_soup_manifold(polygons, label);

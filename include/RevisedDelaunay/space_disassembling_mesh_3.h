@@ -47,6 +47,8 @@ struct Space_disassembling_options
   /// A surface vertex farther than this many cube edges from the snapped
   /// boundary pulls the nearest boundary vertex onto itself.
   double feature_distance = 0.25;
+  /// Sweeps of boundary relaxation and interior smoothing after the snap.
+  int relax_sweeps = 5;
 };
 
 namespace internal {
@@ -470,10 +472,60 @@ private:
     result.notices.push_back("snapped " + std::to_string(full) + " of " + std::to_string(boundary_vertices) +
                              " boundary vertices onto the surface, " + std::to_string(partial) +
                              " part of the way");
+    relax(result);
     attract_to_features(result);
     if(m_options.preserve_volume)
       fit_volume(result);
     return true;
+  }
+
+  /*!
+   * Closest points bunch up where the surface curves, leaving long boundary
+   * edges that cut across it. Each sweep moves every boundary vertex halfway
+   * to the average of its boundary neighbours and back onto the surface, and
+   * every interior vertex to the average of its neighbours, which also frees
+   * the boundary vertices that an interior one blocked. Every move is checked
+   * by `move_toward`.
+   */
+  void relax(Mesh_result_3<GT>& result)
+  {
+    if(m_options.relax_sweeps <= 0)
+      return;
+    const std::size_t nv = m_mesh.points.size();
+    // Neighbours of each vertex: across boundary edges for boundary vertices,
+    // across any edge for interior ones.
+    std::vector<std::vector<Index>> nbr(nv);
+    for(const Boundary_facet& f : m_mesh.boundary)
+      for(int j = 0; j < 3; ++j)
+        nbr[f.vertices[j]].push_back(f.vertices[(j + 1) % 3]);
+    for(const auto& c : m_mesh.cells)
+      for(int a = 0; a < 4; ++a)
+        if(!m_on_boundary[c[a]])
+          for(int b = 0; b < 4; ++b)
+            if(b != a)
+              nbr[c[a]].push_back(c[b]);
+    for(auto& l : nbr)
+    {
+      std::sort(l.begin(), l.end());
+      l.erase(std::unique(l.begin(), l.end()), l.end());
+    }
+    std::size_t moves = 0;
+    for(int sweep = 0; sweep < m_options.relax_sweeps; ++sweep)
+      for(Index v = 0; v < nv; ++v)
+      {
+        if(nbr[v].empty())
+          continue;
+        double s[3] = {0, 0, 0};
+        for(Index w : nbr[v])
+          for(int a = 0; a < 3; ++a)
+            s[a] += CGAL::to_double(m_mesh.points[w][a]);
+        const double k = 1.0 / nbr[v].size();
+        Point_3 target(s[0] * k, s[1] * k, s[2] * k);
+        if(m_on_boundary[v])
+          target = m_oracle.closest_point(CGAL::midpoint(m_mesh.points[v], target));
+        moves += move_toward(v, target) > 0;
+      }
+    result.notices.push_back("relaxed the mesh with " + std::to_string(moves) + " vertex moves");
   }
 
   /*!

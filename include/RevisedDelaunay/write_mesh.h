@@ -156,8 +156,8 @@ inline std::string tetgen_base(const std::string& path)
  *   surface patch: the organ's surface);
  * - `Tetrahedra`: reference 1 (one subdomain).
  *
- * These are the conventions of CGAL's Medit reader/writer and of MMG, so the
- * file can be fed to `CGAL::IO::read_MEDIT` or `mmg3d` directly.
+ * One reference per surface patch and per subdomain is what Medit readers
+ * (`CGAL::IO::read_MEDIT`, MMG, meshio) expect.
  * Throws `Output_error` (the file is then absent).
  */
 template <class GT>

@@ -172,12 +172,32 @@ def main():
     write_off("nan_coordinate.off", pts, tet_faces(pts, 0, 1, 2, 3), raw_points=raw)
     nanpts = [(0, 0, 0), (1, 0, 0), (float("nan"), 1, 0), (0, 0, 1)]
     write_stl_binary("nan_coordinate.stl", nanpts, tet_faces(pts, 0, 1, 2, 3))
+    with open(os.path.join(HERE, "inf_coordinate.obj"), "w") as f:
+        f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 -inf\n")
+        for t in tet_faces(pts, 0, 1, 2, 3):
+            f.write("f %d %d %d\n" % tuple(i + 1 for i in t))
 
     # inward tetrahedron
     write_off("inward_tet.off", pts, [(a, c, b) for a, b, c in tet_faces(pts, 0, 1, 2, 3)])
 
     # a face refers to a vertex that does not exist
     write_off("bad_index.off", pts, tet_faces(pts, 0, 1, 2, 3)[:3] + [(0, 1, 9)])
+
+    # a crack: the x=0 square uses a copy (vertex 8) of corner 0
+    write_off("cube_duplicate_vertex.off", cube + [cube[0]],
+              [tuple(8 if (i == 0 and k < 2) else i for i in t) for k, t in enumerate(tris)])
+
+    # an extra face naming a vertex twice
+    write_off("repeated_vertex_face.off", cube, tris + [(0, 0, 1)])
+
+    # a vertex that no face uses
+    write_off("cube_isolated_vertex.off", cube + [(5.0, 5.0, 5.0)], tris)
+
+    # binary STL announcing 12 facets but holding 5
+    write_stl_binary("truncated.stl", cube, tris)
+    path = os.path.join(HERE, "truncated.stl")
+    data = open(path, "rb").read()
+    open(path, "wb").write(data[:84 + 5 * 50])
 
     # empty file, a file with no faces, garbage text
     open(os.path.join(HERE, "empty.off"), "w").close()

@@ -49,8 +49,11 @@ struct Tet_store
       return t;
     }
     const Index t = static_cast<Index>(stamp.size());
-    v.resize(v.size() + 4);
-    n.resize(n.size() + 4);
+    for(int i = 0; i < 4; ++i)
+    {
+      v.push_back(no_index);
+      n.push_back(no_index);
+    }
     stamp.push_back(0);
     return t;
   }

@@ -23,6 +23,10 @@ struct Predicate_counters
 
 namespace internal {
 
+// Branchy max/min: std::fmax is a libm call unless -ffast-math.
+inline double dmax(double a, double b) { return a > b ? a : b; }
+inline double dmin(double a, double b) { return a < b ? a : b; }
+
 // 3x3 determinant of the rows (a, b, c).
 inline double det3(double a0, double a1, double a2, double b0, double b1, double b2,
                    double c0, double c1, double c2)
@@ -59,11 +63,11 @@ inline CGAL::Orientation filtered_orientation(const P& p, const P& q, const P& r
   const double rx = to_double(r.x()) - px, ry = to_double(r.y()) - py, rz = to_double(r.z()) - pz;
   const double sx = to_double(s.x()) - px, sy = to_double(s.y()) - py, sz = to_double(s.z()) - pz;
   double mx = std::fabs(qx), my = std::fabs(qy), mz = std::fabs(qz);
-  mx = std::fmax(mx, std::fmax(std::fabs(rx), std::fabs(sx)));
-  my = std::fmax(my, std::fmax(std::fabs(ry), std::fabs(sy)));
-  mz = std::fmax(mz, std::fmax(std::fabs(rz), std::fabs(sz)));
-  const double lo = std::fmin(mx, std::fmin(my, mz));
-  const double hi = std::fmax(mx, std::fmax(my, mz));
+  mx = dmax(mx, dmax(std::fabs(rx), std::fabs(sx)));
+  my = dmax(my, dmax(std::fabs(ry), std::fabs(sy)));
+  mz = dmax(mz, dmax(std::fabs(rz), std::fabs(sz)));
+  const double lo = dmin(mx, dmin(my, mz));
+  const double hi = dmax(mx, dmax(my, mz));
   certain = false;
   if(!(lo >= 1e-97 && hi < 1e102)) // also rejects NaN
     return CGAL::ZERO;
@@ -95,19 +99,21 @@ inline double in_sphere_det(const P& p, const P& q, const P& r, const P& s, cons
   const double qt2 = qtx * qtx + qty * qty + qtz * qtz;
   const double rt2 = rtx * rtx + rty * rty + rtz * rtz;
   const double st2 = stx * stx + sty * sty + stz * stz;
-  // Expansion along the lifted column of the rows (p, r, q, s) as in CGAL's
-  // filter (q and r swapped), so that POSITIVE = inside.
-  const double det = pt2 * det3(qtx, qty, qtz, rtx, rty, rtz, stx, sty, stz)
-                     - qt2 * det3(ptx, pty, ptz, rtx, rty, rtz, stx, sty, stz)
-                     + rt2 * det3(ptx, pty, ptz, qtx, qty, qtz, stx, sty, stz)
-                     - st2 * det3(ptx, pty, ptz, qtx, qty, qtz, rtx, rty, rtz);
+  // Laplace expansion by the (x, y) and (z, lift) column pairs of the rows
+  // (p, r, q, s), the row order of CGAL's filter, so that POSITIVE = inside.
+  // Rows: 1 = p, 2 = r, 3 = q, 4 = s.
+  const double xy12 = ptx * rty - pty * rtx, xy13 = ptx * qty - pty * qtx, xy14 = ptx * sty - pty * stx;
+  const double xy23 = rtx * qty - rty * qtx, xy24 = rtx * sty - rty * stx, xy34 = qtx * sty - qty * stx;
+  const double zw12 = ptz * rt2 - pt2 * rtz, zw13 = ptz * qt2 - pt2 * qtz, zw14 = ptz * st2 - pt2 * stz;
+  const double zw23 = rtz * qt2 - rt2 * qtz, zw24 = rtz * st2 - rt2 * stz, zw34 = qtz * st2 - qt2 * stz;
+  const double det = (xy12 * zw34 - xy13 * zw24 + xy14 * zw23) + (xy23 * zw14 - xy24 * zw13 + xy34 * zw12);
   if(bound != nullptr)
   {
-    double mx = std::fmax(std::fmax(std::fabs(ptx), std::fabs(qtx)), std::fmax(std::fabs(rtx), std::fabs(stx)));
-    double my = std::fmax(std::fmax(std::fabs(pty), std::fabs(qty)), std::fmax(std::fabs(rty), std::fabs(sty)));
-    double mz = std::fmax(std::fmax(std::fabs(ptz), std::fabs(qtz)), std::fmax(std::fabs(rtz), std::fabs(stz)));
-    const double lo = std::fmin(mx, std::fmin(my, mz));
-    const double hi = std::fmax(mx, std::fmax(my, mz));
+    double mx = dmax(dmax(std::fabs(ptx), std::fabs(qtx)), dmax(std::fabs(rtx), std::fabs(stx)));
+    double my = dmax(dmax(std::fabs(pty), std::fabs(qty)), dmax(std::fabs(rty), std::fabs(sty)));
+    double mz = dmax(dmax(std::fabs(ptz), std::fabs(qtz)), dmax(std::fabs(rtz), std::fabs(stz)));
+    const double lo = dmin(mx, dmin(my, mz));
+    const double hi = dmax(mx, dmax(my, mz));
     if(!(lo >= 1e-58 && hi < 1e61))
       *bound = -1.0;
     else

@@ -9,9 +9,11 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -26,8 +28,9 @@ using Hausdorff_triangle = Hausdorff_kernel::Triangle_3;
  * `distance = max(a_to_b, b_to_a)`; each one-sided value is the largest
  * distance from a sample of one soup to the other soup. Sampling can only
  * miss the far point, so each value is a lower bound of the true one-sided
- * distance, short of it by at most the sample spacing of that side
- * (distance to a surface is 1-Lipschitz). NaN when one soup has no
+ * distance, short of it by about the sample spacing of that side at most
+ * (distance to a surface is 1-Lipschitz, and every point of a triangle is
+ * within about one spacing of a sample). NaN when one soup has no
  * non-degenerate triangle and the other is not empty.
  */
 struct Hausdorff_result
@@ -37,7 +40,7 @@ struct Hausdorff_result
   double b_to_a = 0;
   std::size_t samples_a = 0;
   std::size_t samples_b = 0;
-  double spacing_a = 0; ///< largest distance between neighbouring samples on a
+  double spacing_a = 0; ///< longest step between neighbouring samples of a
   double spacing_b = 0;
 };
 
@@ -52,39 +55,80 @@ struct Hausdorff_options
 
 namespace hd {
 
-// Subdivision level of a triangle at spacing s: n segments per edge, so the
-// barycentric grid has (n+1)(n+2)/2 points, among them the vertices and (for
-// n >= 2) the edge midpoints.
-inline std::size_t level(const Hausdorff_triangle& t, double s)
+using Coords = std::array<double, 3>;
+
+inline Coords coords(const Hausdorff_kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+inline double distance(const Coords& a, const Coords& b)
 {
-  double longest = 0;
-  for(int i = 0; i < 3; ++i)
-    longest = std::max(longest, std::sqrt(CGAL::to_double(CGAL::squared_distance(t[i], t[(i + 1) % 3]))));
-  const double n = std::ceil(longest / s);
-  // Even levels keep the edge midpoints on the grid.
-  std::size_t k = n < 2 ? 2 : static_cast<std::size_t>(std::min(n, 1e6));
-  return k + (k & 1);
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
-
-inline std::size_t grid_size(std::size_t n) { return (n + 1) * (n + 2) / 2; }
-
-// Longest edge of the whole soup: the spacing at which every triangle gets
-// level 2 (vertices and midpoints only, the coarsest sampling allowed).
-inline double longest_edge(const std::vector<Hausdorff_triangle>& soup)
+// Segments per length `l` at spacing `s` (at least one).
+inline std::size_t segments(double l, double s)
 {
-  double l = 0;
-  for(const auto& t : soup)
-    for(int i = 0; i < 3; ++i)
-      l = std::max(l, CGAL::to_double(CGAL::squared_distance(t[i], t[(i + 1) % 3])));
-  return std::sqrt(l);
+  const double n = std::ceil(l / s);
+  return n < 1 ? 1 : static_cast<std::size_t>(std::min(n, 1e6));
 }
 
 /*!
- * Deterministic samples of a soup: the barycentric grid of each triangle at
- * the spacing chosen. The spacing starts at `options.spacing` (or at the one
- * that would spend the budget on a uniform sampling of the total area) and
- * is multiplied by 1.25 until the count fits `max_samples`; when even the
- * coarsest sampling (vertices and edge midpoints) does not fit, that is used.
+ * The distinct vertices and edges of a soup (by exact coordinates), so that
+ * shared ones are sampled once, and each triangle's longest edge.
+ */
+struct Soup_elements
+{
+  std::vector<Coords> vertices;
+  std::vector<std::pair<Coords, Coords>> edges;
+  std::vector<double> longest; // per triangle
+  double total_area = 0;
+  double longest_edge = 0;
+
+  explicit Soup_elements(const std::vector<Hausdorff_triangle>& soup)
+  {
+    vertices.reserve(3 * soup.size());
+    edges.reserve(3 * soup.size());
+    longest.reserve(soup.size());
+    for(const auto& t : soup)
+    {
+      double l = 0;
+      for(int i = 0; i < 3; ++i)
+      {
+        const Coords a = coords(t[i]), b = coords(t[(i + 1) % 3]);
+        vertices.push_back(a);
+        edges.emplace_back(std::min(a, b), std::max(a, b));
+        l = std::max(l, distance(a, b));
+      }
+      longest.push_back(l);
+      longest_edge = std::max(longest_edge, l);
+      total_area += std::sqrt(CGAL::to_double(t.squared_area()));
+    }
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  }
+
+  // Samples at spacing s: vertices, the inner points of each edge cut into
+  // segments of at most s, the inner points of each triangle's barycentric
+  // grid with n = segments(longest edge, s).
+  std::size_t count(const std::vector<Hausdorff_triangle>& soup, double s) const
+  {
+    std::size_t c = vertices.size();
+    for(const auto& e : edges)
+      c += segments(distance(e.first, e.second), s) - 1;
+    for(std::size_t t = 0; t < soup.size(); ++t)
+    {
+      const std::size_t n = segments(longest[t], s);
+      c += n >= 3 ? (n - 1) * (n - 2) / 2 : 0;
+    }
+    return c;
+  }
+};
+
+/*!
+ * Deterministic samples of a soup at one spacing s (see `Soup_elements`).
+ * s starts at `options.spacing`, or at the spacing that would spend the
+ * budget on a uniform grid over the total area, and is multiplied by 1.25
+ * until the count fits `max_samples`; at s = the longest edge only the
+ * vertices remain, and that is the coarsest sampling.
  */
 inline std::vector<Hausdorff_kernel::Point_3> sample(const std::vector<Hausdorff_triangle>& soup,
                                                      const Hausdorff_options& options, double& spacing_out)
@@ -93,41 +137,43 @@ inline std::vector<Hausdorff_kernel::Point_3> sample(const std::vector<Hausdorff
   spacing_out = 0;
   if(soup.empty())
     return out;
-  const double coarsest = longest_edge(soup);
+  const Soup_elements el(soup);
   double s = options.spacing;
   if(!(s > 0))
-  {
-    double area = 0;
-    for(const auto& t : soup)
-      area += std::sqrt(CGAL::to_double(t.squared_area()));
-    // A grid of spacing s covers about s^2 * sqrt(3)/4 per sample.
-    s = std::sqrt(area / (0.433 * std::max<std::size_t>(options.max_samples, 1)));
-  }
-  if(!(s > 0)) // all triangles degenerate to points
-    s = coarsest > 0 ? coarsest : 1;
-  for(;;)
-  {
-    std::size_t count = 0;
-    for(const auto& t : soup)
-      count += grid_size(level(t, s));
-    if(count <= options.max_samples || s >= coarsest)
-      break;
+    // A triangular grid of spacing s covers s^2 sqrt(3)/4 per sample.
+    s = std::sqrt(el.total_area / (0.433 * double(std::max<std::size_t>(options.max_samples, 1))));
+  if(!(s > 0)) // every triangle degenerate
+    s = el.longest_edge > 0 ? el.longest_edge : 1;
+  while(s < el.longest_edge && el.count(soup, s) > options.max_samples)
     s *= 1.25;
-  }
 
-  for(const auto& t : soup)
+  out.reserve(el.count(soup, s));
+  for(const Coords& v : el.vertices)
+    out.emplace_back(v[0], v[1], v[2]);
+  for(const auto& e : el.edges)
   {
-    const std::size_t n = level(t, s);
-    double longest = 0;
-    for(int i = 0; i < 3; ++i)
-      longest = std::max(longest, std::sqrt(CGAL::to_double(CGAL::squared_distance(t[i], t[(i + 1) % 3]))));
-    spacing_out = std::max(spacing_out, longest / double(n));
-    for(std::size_t i = 0; i <= n; ++i)
-      for(std::size_t j = 0; i + j <= n; ++j)
+    const double l = distance(e.first, e.second);
+    const std::size_t m = segments(l, s);
+    spacing_out = std::max(spacing_out, l / double(m));
+    for(std::size_t k = 1; k < m; ++k)
+    {
+      const double u = double(k) / double(m);
+      out.emplace_back(e.first[0] + u * (e.second[0] - e.first[0]), e.first[1] + u * (e.second[1] - e.first[1]),
+                       e.first[2] + u * (e.second[2] - e.first[2]));
+    }
+  }
+  for(std::size_t t = 0; t < soup.size(); ++t)
+  {
+    const auto& tri = soup[t];
+    const std::size_t n = segments(el.longest[t], s);
+    spacing_out = std::max(spacing_out, el.longest[t] / double(n));
+    for(std::size_t i = 1; i < n; ++i)
+      for(std::size_t j = 1; i + j < n; ++j)
       {
-        const double u = double(i) / double(n), v = double(j) / double(n), w = 1 - u - v;
-        out.emplace_back(u * t[0].x() + v * t[1].x() + w * t[2].x(), u * t[0].y() + v * t[1].y() + w * t[2].y(),
-                         u * t[0].z() + v * t[1].z() + w * t[2].z());
+        const double u = double(i) / double(n), v = double(j) / double(n), w = double(n - i - j) / double(n);
+        out.emplace_back(u * tri[0].x() + v * tri[1].x() + w * tri[2].x(),
+                         u * tri[0].y() + v * tri[1].y() + w * tri[2].y(),
+                         u * tri[0].z() + v * tri[1].z() + w * tri[2].z());
       }
   }
   return out;

@@ -95,41 +95,43 @@ void check_degenerate_polygons(const PointRange& points, const PolygonRange& pol
   for(std::size_t f = 0; f < polygons.size(); ++f)
   {
     const auto& poly = polygons[f];
-    std::string why;
+    std::string why; // empty, or what is wrong besides zero area
+    bool zero_area = false;
     std::vector<std::size_t> sorted(poly.begin(), poly.end());
     std::sort(sorted.begin(), sorted.end());
+    const auto repeated = std::adjacent_find(sorted.begin(), sorted.end());
     if(poly.size() < 3)
       why = "has only " + plural(poly.size(), "vertex", "vertices");
-    else if(std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-      why = "uses vertex " + std::to_string(*std::adjacent_find(sorted.begin(), sorted.end())) +
-            " twice";
+    else if(repeated != sorted.end())
+      why = "uses vertex " + std::to_string(*repeated) + " twice";
     else
     {
       // zero area <=> all vertices lie on one line (or coincide)
-      bool flat = true;
+      zero_area = true;
       const Point& p0 = points[poly[0]];
       std::size_t k1 = 1;
       while(k1 < poly.size() && points[poly[k1]] == p0)
         ++k1;
-      for(std::size_t k = k1 + 1; k < poly.size() && flat; ++k)
-        flat = collinear(p0, points[poly[k1]], points[poly[k]]);
-      if(flat)
-        why = "has zero area";
+      for(std::size_t k = k1 + 1; k < poly.size() && zero_area; ++k)
+        zero_area = collinear(p0, points[poly[k1]], points[poly[k]]);
     }
-    if(!why.empty() && bad++ == 0)
+    if((zero_area || !why.empty()) && bad++ == 0)
     {
       std::ostringstream os;
-      os << "degenerate (zero-area) face " << f << " (vertices";
+      os << (zero_area ? "degenerate (zero-area) face " : "degenerate face ") << f << " (vertices";
       for(std::size_t k = 0; k < poly.size(); ++k)
         os << (k == 0 ? " " : ", ") << poly[k];
-      os << ") " << why;
+      os << ")";
+      if(!why.empty())
+        os << ": it " << why;
       first = os.str();
     }
   }
   if(bad != 0)
     throw Input_error(Input_error_kind::degenerate_faces,
-                      label + " has " + plural(bad, "degenerate face", "degenerate faces") +
-                        ": " + first);
+                      label + " has a " + first +
+                        (bad > 1 ? "; " + std::to_string(bad) + " degenerate faces in all"
+                                 : std::string()));
 }
 
 /*! \brief Throws `non_manifold` if an edge is shared by more than two faces or

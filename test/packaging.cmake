@@ -1,0 +1,14 @@
+# Packaging: find_package from an installed tree, and every public header
+# compiles on its own.
+add_test(NAME packaging.find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer.cmake)
+
+file(GLOB_RECURSE rd_public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/RevisedDelaunay/*.h)
+get_target_property(rd_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(h ${rd_public_headers})
+  add_test(NAME packaging.header_alone.${h}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -Wall -Wextra -Werror -DCGAL_EIGEN3_ENABLED
+            -I${PROJECT_SOURCE_DIR}/include -I${rd_eigen_inc} -x c++ ${PROJECT_SOURCE_DIR}/include/${h})
+endforeach()

@@ -1,0 +1,53 @@
+# Command-line tests of rd_mesh: bad inputs fail cleanly, every output format
+# reads back in meshio with the report's counts.
+set(rd_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+file(MAKE_DIRECTORY ${rd_cli_out})
+
+function(rd_mesh_expect_failure name message)
+  set(out ${rd_cli_out}/${name}.mesh)
+  string(REPLACE ";" "|" args "${ARGN}")
+  add_test(NAME cli.rd_mesh.${name}
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${args}|--output|${out}"
+            -DMESSAGE=${message} -DOUTPUT=${out} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+endfunction()
+
+set(d ${CMAKE_CURRENT_SOURCE_DIR}/data)
+rd_mesh_expect_failure(open_surface "not closed.*border edges.*hole" ${RD_DATA_DIR}/meshes/head.off)
+rd_mesh_expect_failure(self_intersecting "self-intersect" ${d}/self_intersecting.off)
+rd_mesh_expect_failure(empty_file "empty" ${d}/empty.off)
+rd_mesh_expect_failure(garbage "unreadable|cannot read|could not read" ${d}/garbage.off)
+rd_mesh_expect_failure(missing_file "does not exist|missing|no such file" ${d}/no_such_file.off)
+rd_mesh_expect_failure(nan_coordinates "non-finite|NaN|nan" ${d}/nan_coordinate.off)
+rd_mesh_expect_failure(unknown_format "unknown format" ${d}/cube.xyz)
+rd_mesh_expect_failure(non_manifold "non-manifold" ${d}/nonmanifold_edge.off)
+rd_mesh_expect_failure(granularity_zero "granularity 0 is out of range" ${d}/cube.off --granularity 0)
+rd_mesh_expect_failure(granularity_huge "granularity 5000 is out of range" ${d}/cube.off --granularity 5000)
+rd_mesh_expect_failure(granularity_not_a_number "expects an integer" ${d}/cube.off --granularity ten)
+rd_mesh_expect_failure(revised_not_yet "not yet available" ${d}/cube.off --algorithm revised)
+rd_mesh_expect_failure(traditional_not_yet "not yet available" ${d}/cube.off --algorithm traditional)
+
+add_test(NAME cli.rd_mesh.unknown_option_prints_usage
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--frobnicate"
+          -DMESSAGE=unknown\ option.*usage: -DEXIT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+add_test(NAME cli.rd_mesh.unknown_output_format
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--output|${rd_cli_out}/x.stl"
+          -DMESSAGE=unknown\ output\ format -DOUTPUT=${rd_cli_out}/x.stl
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+add_test(NAME cli.rd_mesh.output_directory_missing
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--output|${rd_cli_out}/no/such/dir/x.mesh"
+          -DMESSAGE=no/such/dir -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+
+# head.off has three holes: accepted with --repair, and says what it changed.
+add_test(NAME cli.rd_mesh.repair_head
+  COMMAND $<TARGET_FILE:rd_mesh> ${RD_DATA_DIR}/meshes/head.off --repair --granularity 10 --report json)
+set_tests_properties(cli.rd_mesh.repair_head PROPERTIES PASS_REGULAR_EXPRESSION "\"valid\": true")
+
+# Every format, read back by meshio (Debian's python3-meshio, /usr/bin/python3).
+add_test(NAME cli.rd_mesh.formats_in_meshio
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_formats.py $<TARGET_FILE:rd_mesh>
+          ${RD_DATA_DIR}/meshes/femur.off ${rd_cli_out})
+
+# JSON report parses and says the mesh is valid.
+add_test(NAME cli.rd_mesh.json_report
+  COMMAND /usr/bin/python3 -c "import json,subprocess,sys; r=json.loads(subprocess.run([sys.argv[1],sys.argv[2],'--report','json','--quiet'],capture_output=True,check=True,text=True).stdout)['reports'][0]; assert r['validity']['valid'] and r['mesh']['output_tets']>0, r"
+          $<TARGET_FILE:rd_mesh> ${RD_DATA_DIR}/meshes/sphere.off)
