@@ -5,6 +5,7 @@
 #ifndef REVISED_DELAUNAY_COMPUTE_QUALITY_3_H
 #define REVISED_DELAUNAY_COMPUTE_QUALITY_3_H
 
+#include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/Mesh_result_3.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/internal/hausdorff.h>
@@ -25,12 +26,6 @@
 #include <vector>
 
 namespace RevisedDelaunay {
-
-// The input surface type of the library. read_surface.h declares the same
-// aliases; redeclaring an alias to the same type is legal, and it spares
-// this header a dependency on the reader.
-using Surface_kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Surface_mesh_3 = CGAL::Surface_mesh<Surface_kernel::Point_3>;
 
 /*!
  * \brief Options of `compute_quality_3()`.

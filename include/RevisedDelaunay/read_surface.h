@@ -5,6 +5,7 @@
 #ifndef REVISED_DELAUNAY_READ_SURFACE_H
 #define REVISED_DELAUNAY_READ_SURFACE_H
 
+#include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/internal/surface_checks.h>
 
@@ -44,10 +45,6 @@
 
 namespace RevisedDelaunay {
 
-/// Kernel of the surfaces handed to the meshers.
-using Surface_kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-/// A checked input surface: closed, manifold, triangulated, outward oriented.
-using Surface_mesh_3 = CGAL::Surface_mesh<Surface_kernel::Point_3>;
 
 /// What the input stage may change on its own.
 struct Surface_input_options
