@@ -30,16 +30,28 @@ struct Stderr_progress_visitor : RevisedDelaunay::Default_mesher_visitor
     if(!quiet)
       std::cerr << "[" << tool << "] " << prefix << stage << ": " << seconds << " s" << std::endl;
   }
+  /// One line per quarter of a stage, so the log stays readable.
   void on_progress(const char* stage, std::size_t done, std::size_t total)
   {
-    if(!quiet && total > 0)
-      std::cerr << "[" << tool << "] " << prefix << stage << " " << (100 * done / total) << "%\r" << std::flush;
+    if(quiet || total == 0)
+      return;
+    const int quarter = int(4 * done / total);
+    if(stage != m_stage || quarter > m_quarter)
+    {
+      m_stage = stage;
+      m_quarter = quarter;
+      std::cerr << "[" << tool << "] " << prefix << stage << " " << 25 * quarter << "%" << std::endl;
+    }
   }
   void on_notice(const std::string& text)
   {
     if(!quiet)
       std::cerr << "[" << tool << "] note: " << text << std::endl;
   }
+
+private:
+  std::string m_stage;
+  int m_quarter = -1;
 };
 
 /// Parses a whole-string integer, or throws naming the option.

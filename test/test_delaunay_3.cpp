@@ -158,6 +158,44 @@ TEST(Delaunay3Predicates, FilteredSignsAgreeWithTheKernel)
   EXPECT_GT(c.filter_failures, 1000u); // the near-degenerate half
 }
 
+TEST(Delaunay3Predicates, StaticFilterAgreesWithTheKernel)
+{
+  // the same kind of inputs, all in [0, 3]^3, with the static stage enabled
+  // for that extent (as Delaunay_3 does for its cube); the reordered static
+  // determinant must equal the semi-static one bit for bit
+  RD::internal::Portable_random rng(5);
+  RD::Exact_predicates pred;
+  pred.set_coordinate_extent(3.0);
+  RD::Predicate_counters c;
+  for(int it = 0; it < 100000; ++it)
+  {
+    const bool near = it % 2 == 1;
+    Point p[5];
+    for(Point& q : p)
+    {
+      if(near)
+        q = Point(std::floor(rng.uniform01() * 3) + 1e-15 * rng.uniform01(),
+                  std::floor(rng.uniform01() * 3) + 1e-15 * rng.uniform01(),
+                  std::floor(rng.uniform01() * 3));
+      else
+        q = Point(3 * rng.uniform01(), 3 * rng.uniform01(), 3 * rng.uniform01());
+    }
+    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], c), CGAL::orientation(p[0], p[1], p[2], p[3]));
+    ASSERT_EQ(pred.side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4], c),
+              CGAL::side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4]));
+    const double fast = RD::internal::in_sphere_det_fast(p[0], p[1], p[2], p[3], p[4]);
+    const double full = RD::internal::in_sphere_det(p[0], p[1], p[2], p[3], p[4], nullptr);
+    ASSERT_TRUE(fast == full || (std::isnan(fast) && std::isnan(full)));
+  }
+  EXPECT_GT(c.filter_failures, 1000u);
+  // an extent outside the safe range disables the static stage: still exact
+  RD::Exact_predicates off;
+  off.set_coordinate_extent(1e40);
+  const Point a(0, 0, 0), b(1, 0, 0), d(0, 1, 0), e(0, 0, 1), f(1e-20, 1e-20, 1e-20);
+  EXPECT_EQ(off.orientation(a, b, d, e, c), CGAL::POSITIVE);
+  EXPECT_EQ(off.side_of_oriented_sphere(a, b, d, e, f, c), CGAL::side_of_oriented_sphere(a, b, d, e, f));
+}
+
 // --- exact predicates, no jitter ------------------------------------------------
 
 TEST(Delaunay3Exact, InitialMeshIsFiveTetsOfTheCube)

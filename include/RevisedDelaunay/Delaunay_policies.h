@@ -27,11 +27,41 @@ struct Exact_predicates
 {
   static constexpr bool is_exact = true;
 
+  /*!
+   * Enables a static filter (one precomputed error bound, CGAL's "static"
+   * stage) for points whose coordinate differences are at most `extent` in
+   * absolute value on every axis; `Delaunay_3` calls it with the side of its
+   * cube, which holds every vertex. The semi-static filter and the exact
+   * predicate remain behind it, so signs stay exact. 0 disables it; so does
+   * an extent outside [1e-30, 1e30], where under- or overflow would void the
+   * bound.
+   */
+  void set_coordinate_extent(double extent)
+  {
+    m_orientation_bound = m_in_sphere_bound = -1.0;
+    if(!(extent >= 1e-30 && extent <= 1e30))
+      return;
+    // The semi-static bounds below are increasing in the per-axis maxima of
+    // the differences; all of them are <= e here.
+    const double e = extent * (1.0 + 1e-12); // margin for the rounding of e
+    m_orientation_bound = internal::orientation_error_factor * e * e * e;
+    m_in_sphere_bound = internal::in_sphere_error_factor * e * e * e * e * e;
+  }
+
   template <class P>
   CGAL::Orientation orientation(const P& p, const P& q, const P& r, const P& s,
                                 Predicate_counters& c) const
   {
     ++c.orientation_calls;
+    if(m_orientation_bound > 0)
+    {
+      // static filter first: no per-call maxima to compute
+      const double det = internal::orientation_det(p, q, r, s);
+      if(det > m_orientation_bound)
+        return CGAL::POSITIVE;
+      if(det < -m_orientation_bound)
+        return CGAL::NEGATIVE;
+    }
     bool certain;
     const CGAL::Orientation o = internal::filtered_orientation(p, q, r, s, certain);
     if(certain)
@@ -45,6 +75,14 @@ struct Exact_predicates
                                               const P& t, Predicate_counters& c) const
   {
     ++c.in_sphere_calls;
+    if(m_in_sphere_bound > 0)
+    {
+      const double det = internal::in_sphere_det_fast(p, q, r, s, t);
+      if(det > m_in_sphere_bound)
+        return CGAL::ON_POSITIVE_SIDE;
+      if(det < -m_in_sphere_bound)
+        return CGAL::ON_NEGATIVE_SIDE;
+    }
     double bound;
     const double det = internal::in_sphere_det(p, q, r, s, t, &bound);
     if(bound >= 0)
@@ -57,6 +95,10 @@ struct Exact_predicates
     ++c.filter_failures;
     return CGAL::side_of_oriented_sphere(p, q, r, s, t);
   }
+
+private:
+  double m_orientation_bound = -1.0; // static filter off until an extent is set
+  double m_in_sphere_bound = -1.0;
 };
 
 /*!

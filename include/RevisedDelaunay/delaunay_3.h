@@ -219,12 +219,16 @@ public:
     m_stats.time_disarrange += timer.time();
 
     timer.reset();
-    std::vector<std::size_t> order;
+    // The points travel with their indices: sorting and then inserting them
+    // in place reads them sequentially, instead of one cache miss per
+    // comparison through an index (the permutation is the same).
+    using Point_and_index = std::pair<Point_3, std::size_t>;
+    std::vector<Point_and_index> order;
     order.reserve(pts->size());
     for(std::size_t i = 0; i < pts->size(); ++i)
     {
       if(inside_cube((*pts)[i]))
-        order.push_back(i);
+        order.emplace_back((*pts)[i], i);
       else
       {
         ++report.outside;
@@ -235,9 +239,9 @@ public:
     }
     if(m_spatial_sort && order.size() > 1)
     {
-      using Pmap = CGAL::Pointer_property_map<Point_3>;
-      using Traits = CGAL::Spatial_sort_traits_adapter_3<GT, typename Pmap::const_type>;
-      CGAL::spatial_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(*pts)));
+      using Pmap = CGAL::First_of_pair_property_map<Point_and_index>;
+      using Traits = CGAL::Spatial_sort_traits_adapter_3<GT, Pmap>;
+      CGAL::spatial_sort(order.begin(), order.end(), Traits(Pmap()));
     }
     m_stats.time_sort += timer.time();
 
@@ -245,9 +249,10 @@ public:
     reserve(m_points.size() + order.size());
     if(Location_policy::uses_grid)
       resize_grid(m_points.size() + order.size());
-    for(std::size_t i : order)
+    for(const Point_and_index& pi : order)
     {
-      const Insert_result r = insert_inside(((*pts)[i]), static_cast<Index>(i));
+      const std::size_t i = pi.second;
+      const Insert_result r = insert_inside(pi.first, static_cast<Index>(i));
       switch(r.status)
       {
       case Insert_status::inserted: ++report.inserted; break;
@@ -324,8 +329,8 @@ public:
   /// Cell indices range over [0, cell_capacity()); some may be free.
   std::size_t cell_capacity() const { return m_tets.capacity(); }
   bool is_cell(Index c) const { return m_tets.is_alive(c); }
-  Index vertex(Index c, int i) const { return m_tets.v[4 * c + i]; }
-  Index neighbor(Index c, int i) const { return m_tets.n[4 * c + i]; }
+  Index vertex(Index c, int i) const { return m_tets.vert(c, i); }
+  Index neighbor(Index c, int i) const { return m_tets.nbr(c, i); }
   const Point_3& point(Index v) const { return m_points[v]; }
   /// The index in the inserted range of vertex `v`, `no_index` for corners.
   Index input_index(Index v) const { return m_input[v]; }
@@ -448,6 +453,11 @@ private:
       m_cube_min[a] = center[a] - r;
       m_cube_max[a] = center[a] + r;
     }
+    // Every vertex lies in the closed cube: coordinate differences are at most
+    // its side, which lets an exact policy use a static filter.
+    set_extent(m_pred, std::max({m_cube_max[0] - m_cube_min[0], m_cube_max[1] - m_cube_min[1],
+                                 m_cube_max[2] - m_cube_min[2]}),
+               0);
     for(int c = 0; c < 8; ++c)
     {
       m_points.emplace_back(internal::cube_corner_offset(c, 0) ? m_cube_max[0] : m_cube_min[0],
@@ -462,8 +472,8 @@ private:
       const Index c = m_tets.create();
       for(int i = 0; i < 4; ++i)
       {
-        m_tets.v[4 * c + i] = static_cast<Index>(t[i]);
-        m_tets.n[4 * c + i] = no_index;
+        m_tets.vert(c, i) = static_cast<Index>(t[i]);
+        m_tets.nbr(c, i) = no_index;
       }
     }
     // Adjacency of the 5 tets by brute force on sorted facet triples.
@@ -472,8 +482,19 @@ private:
         for(Index b = 0; b < 5; ++b)
           for(int j = 0; j < 4; ++j)
             if(a != b && facet_key(a, i) == facet_key(b, j))
-              m_tets.n[4 * a + i] = b;
+              m_tets.nbr(a, i) = b;
     m_hint = 0;
+  }
+
+  // Policies with a static filter get the coordinate extent; others nothing.
+  template <class Pr>
+  static auto set_extent(Pr& pred, double extent, int) -> decltype(pred.set_coordinate_extent(extent))
+  {
+    return pred.set_coordinate_extent(extent);
+  }
+  template <class Pr>
+  static void set_extent(Pr&, double, long)
+  {
   }
 
   std::array<Index, 3> facet_key(Index c, int i) const
@@ -560,7 +581,7 @@ private:
     return m_rng;
   }
 
-  const Point_3& pt(Index c, int i) const { return m_points[m_tets.v[4 * c + i]]; }
+  const Point_3& pt(Index c, int i) const { return m_points[m_tets.vert(c, i)]; }
 
   /// Orientation of cell `c` with its vertex `i` replaced by `p`.
   CGAL::Orientation orientation_with(Index c, int i, const Point_3& p)
@@ -610,11 +631,14 @@ private:
         if(m_tets.is_alive(c))
           start = c;
     ++m_stats.walks;
-    const std::size_t max_steps =
-        256 + static_cast<std::size_t>(32.0 * std::cbrt(static_cast<double>(m_tets.alive)));
+    // The cap is 256 + 32 * cbrt(tets); the cube root is only computed for the
+    // rare walks that get that far (it showed in profiles).
+    std::size_t max_steps = 256;
     Index c = start, prev = no_index;
     for(std::size_t step = 0; step < max_steps; ++step)
     {
+      if(step == 255)
+        max_steps = 256 + static_cast<std::size_t>(32.0 * std::cbrt(static_cast<double>(m_tets.alive)));
       ++m_stats.walk_steps;
       int exit = -1;
       if(Predicate_policy::is_exact)
@@ -624,7 +648,7 @@ private:
         {
           const int i = (r + k) & 3;
           // The face we came through is known to be seen from the right side.
-          if(m_tets.n[4 * c + i] == prev && prev != no_index)
+          if(m_tets.nbr(c, i) == prev && prev != no_index)
             continue;
           if(orientation_with(c, i, p) == CGAL::NEGATIVE)
             exit = i;
@@ -639,7 +663,7 @@ private:
         if(exit < 0)
           break; // a flat or inverted tet: the walk cannot decide
       }
-      const Index next = m_tets.n[4 * c + exit];
+      const Index next = m_tets.nbr(c, exit);
       if(next == no_index)
         break; // P outside the hull: only with inexact arithmetic
       prev = c;
@@ -736,7 +760,7 @@ private:
     for(Index c : m_cavity)
       for(int i = 0; i < 4; ++i)
       {
-        const Index nb = m_tets.n[4 * c + i];
+        const Index nb = m_tets.nbr(c, i);
         if(nb == no_index || m_tets.stamp[nb] != in)
           m_boundary.push_back({c, i});
       }
@@ -775,7 +799,7 @@ private:
       m_cavity.push_back(c);
       for(int i = 0; i < 4; ++i)
       {
-        const Index nb = m_tets.n[4 * c + i];
+        const Index nb = m_tets.nbr(c, i);
         if(nb == no_index)
         {
           m_boundary.push_back({c, i});
@@ -887,62 +911,75 @@ private:
       m_hash_stamp = 1;
     }
     const std::size_t mask = cap - 1;
+    int bits = 0;
+    while((std::size_t(1) << bits) < cap)
+      ++bits;
+    const int shift = 64 - bits;
+    // edge_of[i][j]: the two indices other than i (P's) and j (the facet's)
+    static constexpr unsigned char edge_of[4][4][2] = {{{0, 0}, {2, 3}, {1, 3}, {1, 2}},
+                                                       {{2, 3}, {0, 0}, {0, 3}, {0, 2}},
+                                                       {{1, 3}, {0, 3}, {0, 0}, {0, 1}},
+                                                       {{1, 2}, {0, 2}, {0, 1}, {0, 0}}};
     std::size_t pairs = 0;
     for(std::size_t k = 0; k < nf; ++k)
     {
       const Index c = m_boundary[k].cell;
       const int i = m_boundary[k].index;
+      Index* nv = &m_new_v[4 * k];
       for(int j = 0; j < 4; ++j)
-        m_new_v[4 * k + j] = vertex(c, j);
-      m_new_v[4 * k + i] = v;
-      const Index nb = m_tets.n[4 * c + i];
+        nv[j] = m_tets.vert(c, j);
+      nv[i] = v;
+      const Index nb = m_tets.nbr(c, i);
       m_new_n[4 * k + i] = nb;
       m_outer_j[k] = 4;
       if(nb != no_index)
       {
         for(int j = 0; j < 4; ++j)
-          if(m_tets.n[4 * nb + j] == c)
+          if(m_tets.nbr(nb, j) == c)
             m_outer_j[k] = static_cast<Index>(j);
         if(m_outer_j[k] == 4)
           return false;
       }
-      for(int j = 0; j < 4; ++j)
-      {
-        if(j == i)
-          continue;
-        // facet j of the new tet holds P and the boundary edge (a, b)
-        Index e[2];
-        int ne = 0;
-        for(int l = 0; l < 4; ++l)
-          if(l != i && l != j)
-            e[ne++] = m_new_v[4 * k + l];
-        const std::uint64_t key = e[0] < e[1] ? (std::uint64_t(e[0]) << 32 | e[1])
-                                              : (std::uint64_t(e[1]) << 32 | e[0]);
-        std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
-        for(;;)
-        {
-          Hash_entry& en = m_hash[h];
-          if(en.stamp != m_hash_stamp)
-          {
-            en = Hash_entry{key, static_cast<Index>(k << 2 | j), m_hash_stamp};
-            break;
-          }
-          if(en.key == key)
-          {
-            if(en.value == matched)
-              return false; // a third facet on this edge: not a manifold
-            const Index ok = en.value >> 2, oj = en.value & 3;
-            m_new_n[4 * k + j] = ok;
-            m_new_n[4 * ok + oj] = static_cast<Index>(k);
-            en.value = matched;
-            ++pairs;
-            break;
-          }
-          h = (h + 1) & mask;
-        }
-      }
+      // Facet j != i of the new tet holds P and the boundary edge (a, b); the
+      // other new tet on that edge is its neighbour across j. Unrolled by hand.
+      if(!link_edge(k, i, (i + 1) & 3, nv, edge_of, shift, mask, pairs) ||
+         !link_edge(k, i, (i + 2) & 3, nv, edge_of, shift, mask, pairs) ||
+         !link_edge(k, i, (i + 3) & 3, nv, edge_of, shift, mask, pairs))
+        return false;
     }
     return 2 * pairs == 3 * nf; // every boundary edge on exactly two facets
+  }
+
+  // Enters facet j of new tet k in the edge hash, or links it with the facet
+  // already there. False if the edge is on a third facet (not a manifold).
+  bool link_edge(std::size_t k, int i, int j, const Index* nv, const unsigned char (*edge_of)[4][2],
+                 int shift, std::size_t mask, std::size_t& pairs)
+  {
+    const Index a = nv[edge_of[i][j][0]], b = nv[edge_of[i][j][1]];
+    const std::uint64_t key = a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+    // Fibonacci hashing: the product's top bits
+    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);
+    for(;;)
+    {
+      Hash_entry& en = m_hash[h];
+      if(en.stamp != m_hash_stamp)
+      {
+        en = Hash_entry{key, static_cast<Index>(k << 2 | static_cast<std::size_t>(j)), m_hash_stamp};
+        return true;
+      }
+      if(en.key == key)
+      {
+        if(en.value == matched)
+          return false;
+        const Index ok = en.value >> 2, oj = en.value & 3;
+        m_new_n[4 * k + static_cast<std::size_t>(j)] = ok;
+        m_new_n[4 * ok + oj] = static_cast<Index>(k);
+        en.value = matched;
+        ++pairs;
+        return true;
+      }
+      h = (h + 1) & mask;
+    }
   }
 
   // Phase 2: write the new tets, reusing the core's slots first.
@@ -960,13 +997,13 @@ private:
       const int i = m_boundary[k].index;
       for(int j = 0; j < 4; ++j)
       {
-        m_tets.v[4 * t + j] = m_new_v[4 * k + j];
-        m_tets.n[4 * t + j] = (j == i) ? m_new_n[4 * k + j] : m_id_of[m_new_n[4 * k + j]];
+        m_tets.vert(t, j) = m_new_v[4 * k + j];
+        m_tets.nbr(t, j) = (j == i) ? m_new_n[4 * k + j] : m_id_of[m_new_n[4 * k + j]];
       }
       m_tets.stamp[t] = 0;
       const Index nb = m_new_n[4 * k + i];
       if(nb != no_index)
-        m_tets.n[4 * nb + m_outer_j[k]] = t;
+        m_tets.nbr(nb, static_cast<int>(m_outer_j[k])) = t;
     }
     m_hint = m_id_of[0];
     if(Location_policy::uses_grid && m_grid_res > 0)

@@ -27,6 +27,14 @@ namespace internal {
 inline double dmax(double a, double b) { return a > b ? a : b; }
 inline double dmin(double a, double b) { return a < b ? a : b; }
 
+// Error factors of the filters (CGAL's static-filter constants, doubled
+// because our evaluation order differs from theirs): the absolute error of the
+// determinant is below factor * mx * my * mz (orientation) and
+// factor * mx * my * mz * max(mx, my, mz)^2 (in-sphere), where m* are the
+// maxima of the absolute coordinate differences on each axis.
+constexpr double orientation_error_factor = 2 * 5.1107127829973299e-15;
+constexpr double in_sphere_error_factor = 2 * 1.2466136531027298e-13;
+
 // 3x3 determinant of the rows (a, b, c).
 inline double det3(double a0, double a1, double a2, double b0, double b1, double b2,
                    double c0, double c1, double c2)
@@ -73,7 +81,7 @@ inline CGAL::Orientation filtered_orientation(const P& p, const P& q, const P& r
     return CGAL::ZERO;
   const double det = det3(qx, qy, qz, rx, ry, rz, sx, sy, sz);
   // Twice CGAL's bound: our evaluation order differs from theirs.
-  const double eps = 2 * 5.1107127829973299e-15 * mx * my * mz;
+  const double eps = orientation_error_factor * mx * my * mz;
   if(det > eps) { certain = true; return CGAL::POSITIVE; }
   if(det < -eps) { certain = true; return CGAL::NEGATIVE; }
   return CGAL::ZERO;
@@ -117,9 +125,39 @@ inline double in_sphere_det(const P& p, const P& q, const P& r, const P& s, cons
     if(!(lo >= 1e-58 && hi < 1e61))
       *bound = -1.0;
     else
-      *bound = 2 * 1.2466136531027298e-13 * mx * my * mz * hi * hi; // twice CGAL's, as above
+      *bound = in_sphere_error_factor * mx * my * mz * hi * hi;
   }
   return det;
+}
+
+/*!
+ * The same determinant as `in_sphere_det()`, bit for bit (the same operations
+ * on the same operands), written for the static filter: the x and y columns
+ * are consumed before z and the lift are formed, so that about 14 values are
+ * live instead of 20 and x86-64's 16 SSE registers do not spill.
+ */
+template <class P>
+inline double in_sphere_det_fast(const P& p, const P& q, const P& r, const P& s, const P& t)
+{
+  using CGAL::to_double;
+  const double tx = to_double(t.x()), ty = to_double(t.y());
+  const double ptx = to_double(p.x()) - tx, pty = to_double(p.y()) - ty;
+  const double qtx = to_double(q.x()) - tx, qty = to_double(q.y()) - ty;
+  const double rtx = to_double(r.x()) - tx, rty = to_double(r.y()) - ty;
+  const double stx = to_double(s.x()) - tx, sty = to_double(s.y()) - ty;
+  // rows 1 = p, 2 = r, 3 = q, 4 = s, as in in_sphere_det()
+  const double xy12 = ptx * rty - pty * rtx, xy13 = ptx * qty - pty * qtx, xy14 = ptx * sty - pty * stx;
+  const double xy23 = rtx * qty - rty * qtx, xy24 = rtx * sty - rty * stx, xy34 = qtx * sty - qty * stx;
+  const double pxy = ptx * ptx + pty * pty, qxy = qtx * qtx + qty * qty;
+  const double rxy = rtx * rtx + rty * rty, sxy = stx * stx + sty * sty;
+  const double tz = to_double(t.z());
+  const double ptz = to_double(p.z()) - tz, qtz = to_double(q.z()) - tz;
+  const double rtz = to_double(r.z()) - tz, stz = to_double(s.z()) - tz;
+  const double pt2 = pxy + ptz * ptz, qt2 = qxy + qtz * qtz;
+  const double rt2 = rxy + rtz * rtz, st2 = sxy + stz * stz;
+  const double zw12 = ptz * rt2 - pt2 * rtz, zw13 = ptz * qt2 - pt2 * qtz, zw14 = ptz * st2 - pt2 * stz;
+  const double zw23 = rtz * qt2 - rt2 * qtz, zw24 = rtz * st2 - rt2 * stz, zw34 = qtz * st2 - qt2 * stz;
+  return (xy12 * zw34 - xy13 * zw24 + xy14 * zw23) + (xy23 * zw14 - xy24 * zw13 + xy34 * zw12);
 }
 
 } // namespace internal
