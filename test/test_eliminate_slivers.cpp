@@ -1,0 +1,396 @@
+// Sliver elimination (paper §3.9): hand-built 2-3, 3-2 and 4-4 cases, and on
+// Space-Disassembling and Delaunay meshes: validity, the boundary kept facet
+// for facet and vertex for vertex, the volume, fewer tets under 5°,
+// determinism, protection and cancellation.
+#include <RevisedDelaunay/compute_quality_3.h>
+#include <RevisedDelaunay/delaunay_3.h>
+#include <RevisedDelaunay/eliminate_slivers_3.h>
+#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/read_surface.h>
+#include <RevisedDelaunay/space_disassembling_mesh_3.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace RevisedDelaunay;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = Tetrahedral_mesh_3<K>;
+using Point = K::Point_3;
+
+namespace {
+
+const Surface_mesh_3& surface(const std::string& name)
+{
+  static std::map<std::string, Surface_mesh_3> cache;
+  auto it = cache.find(name);
+  if(it == cache.end())
+    it = cache.emplace(name, read_surface(std::string(RD_DATA_DIR) + "/meshes/" + name)).first;
+  return it->second;
+}
+
+Mesh sd_mesh(const std::string& name, int g)
+{
+  Space_disassembling_options o;
+  o.granularity = g;
+  return space_disassembling_mesh_3(surface(name), o).mesh;
+}
+
+/// Delaunay tetrahedralization (with the 8 box corners) of an n^3 grid whose
+/// points are moved by up to `jitter` spacings: nearly co-spherical groups
+/// of 8 points make the classic slivers.
+Mesh jittered_grid_mesh(int n, double jitter, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  auto unit = [&] { return double(rng()) / 4294967296.0 - 0.5; };
+  std::vector<Point> pts;
+  for(int i = 0; i < n; ++i)
+    for(int j = 0; j < n; ++j)
+      for(int k = 0; k < n; ++k)
+        pts.emplace_back(i + jitter * unit(), j + jitter * unit(), k + jitter * unit());
+  Delaunay_3<K> dt(pts);
+  dt.insert(pts);
+  return dt.to_mesh(false);
+}
+
+Mesh random_points_mesh(std::size_t n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::vector<Point> pts;
+  for(std::size_t i = 0; i < n; ++i)
+    pts.emplace_back(double(rng()) / 4294967296.0, double(rng()) / 4294967296.0, double(rng()) / 4294967296.0);
+  Delaunay_3<K> dt(pts);
+  dt.insert(pts);
+  return dt.to_mesh(false);
+}
+
+/// Boundary facets as cyclic vertex triples rotated to start at their
+/// smallest vertex (keeps the orientation), with their input facet tags.
+std::map<std::array<Index, 3>, Index> boundary_set(const Mesh& m)
+{
+  std::map<std::array<Index, 3>, Index> s;
+  for(const Boundary_facet& f : m.boundary)
+  {
+    std::array<Index, 3> t = f.vertices;
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    s.emplace(t, f.input_facet);
+  }
+  return s;
+}
+
+std::vector<bool> boundary_vertices(const Mesh& m)
+{
+  std::vector<bool> on(m.points.size(), false);
+  for(const Boundary_facet& f : m.boundary)
+    for(Index v : f.vertices)
+      on[v] = true;
+  return on;
+}
+
+double total_volume(const Mesh& m)
+{
+  double v = 0;
+  for(Index c = 0; c < m.cells.size(); ++c)
+    v += CGAL::to_double(m.volume(c));
+  return v;
+}
+
+std::size_t count_below(const Mesh& m, double deg)
+{
+  std::size_t n = 0;
+  for(const auto& t : m.cells)
+    n += internal::qm::to_degrees(
+             internal::tet_measures(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]).min_dihedral) <
+         deg;
+  return n;
+}
+
+/// Runs the elimination and checks everything it guarantees.
+Sliver_elimination_report check_elimination(Mesh& m, const Sliver_options& o = {})
+{
+  EXPECT_TRUE(check_validity(m).is_valid());
+  const Mesh before = m;
+  const auto bset = boundary_set(before);
+  const auto on_boundary = boundary_vertices(before);
+  const double volume = total_volume(before);
+
+  const Sliver_elimination_report r = eliminate_slivers_3(m, o);
+  EXPECT_EQ(r.status, Mesh_status::success);
+
+  const Mesh_validity v = check_validity(m);
+  EXPECT_TRUE(v.is_valid()) << "inverted " << v.inverted_cells << " flat " << v.flat_cells << " stale "
+                            << v.stale_adjacency << " nonconforming " << v.non_conforming_facets;
+  EXPECT_EQ(boundary_set(m), bset); // same oriented triples, same tags
+  EXPECT_EQ(m.points.size(), before.points.size());
+  for(Index p = 0; p < m.points.size(); ++p)
+  {
+    if(on_boundary[p])
+    {
+      EXPECT_TRUE(m.points[p] == before.points[p]) << "boundary vertex " << p << " moved";
+    }
+  }
+  EXPECT_NEAR(total_volume(m), volume, 1e-12 * std::abs(volume));
+  EXPECT_EQ(m.input_vertex, before.input_vertex);
+
+  // The report agrees with a direct count.
+  EXPECT_EQ(r.below_5_before, count_below(before, 5));
+  EXPECT_EQ(r.below_10_before, count_below(before, 10));
+  EXPECT_EQ(r.below_5_after, count_below(m, 5));
+  EXPECT_EQ(r.below_10_after, count_below(m, 10));
+  EXPECT_GE(r.min_dihedral_after, r.min_dihedral_before);
+  return r;
+}
+
+double min_dihedral_deg(const Mesh& m)
+{
+  double d = 180;
+  for(const auto& t : m.cells)
+    d = std::min(d, internal::qm::to_degrees(
+                        internal::tet_measures(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]])
+                            .min_dihedral));
+  return d;
+}
+
+/// A mesh from points and cells (oriented positively here).
+Mesh make_mesh(const std::vector<Point>& pts, std::vector<Mesh::Cell> cells)
+{
+  Mesh m;
+  m.points = pts;
+  for(auto& c : cells)
+    if(CGAL::orientation(pts[c[0]], pts[c[1]], pts[c[2]], pts[c[3]]) == CGAL::NEGATIVE)
+      std::swap(c[0], c[1]);
+  m.cells = cells;
+  m.input_vertex.assign(pts.size(), no_index);
+  m.update_adjacency();
+  for(std::size_t f = 0; f < m.boundary.size(); ++f)
+    m.boundary[f].input_facet = static_cast<Index>(100 + f); // tags must survive
+  return m;
+}
+
+} // namespace
+
+// --- hand-built configurations -------------------------------------------------
+
+TEST(SliverOptions, DefaultA0IsTheQualityReportOne)
+{
+  EXPECT_EQ(Sliver_options().edge_sd_threshold, Quality_options().sliver_edge_sd_threshold);
+}
+
+TEST(SliverOptions, FastQualityAgreesWithTetMeasures)
+{
+  std::mt19937 rng(1);
+  for(int k = 0; k < 1000; ++k)
+  {
+    std::array<Point, 4> p;
+    for(auto& q : p)
+      q = Point(double(rng()) / 4294967296.0, double(rng()) / 4294967296.0, double(rng()) / 4294967296.0);
+    const auto m = internal::tet_measures(p[0], p[1], p[2], p[3]);
+    const auto q = internal::tet_quality(p[0], p[1], p[2], p[3]);
+    EXPECT_NEAR(q.min_dihedral, m.min_dihedral, 1e-12);
+    EXPECT_NEAR(q.edge_sd, m.edge_sd_ratio, 1e-12);
+  }
+}
+
+TEST(SliverFlips, TwoFlatTetsBecomeThree)
+{
+  // Two flat tets on a wide triangle: the 2-3 flip makes three tets around
+  // the short edge pq, with much larger angles.
+  const std::vector<Point> pts = {{1, 0, 0}, {-0.5, 0.875, 0}, {-0.5, -0.875, 0}, {0, 0, 0.125}, {0, 0, -0.125}};
+  Mesh m = make_mesh(pts, {{0, 1, 2, 3}, {0, 1, 2, 4}});
+  const double before = min_dihedral_deg(m);
+  Sliver_options o;
+  o.smoothing = o.perturbation = false;
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.flips_23, 1u);
+  EXPECT_EQ(m.cells.size(), 3u);
+  EXPECT_GT(min_dihedral_deg(m), before);
+  EXPECT_NEAR(r.min_dihedral_before, before, 1e-9);
+}
+
+TEST(SliverFlips, ThreeTetsAroundALongEdgeBecomeTwo)
+{
+  // Three needles around a long edge pq: the 3-2 flip leaves two fat tets.
+  const std::vector<Point> pts = {{1, 0, 0}, {-0.5, 0.875, 0}, {-0.5, -0.875, 0}, {0, 0, 4}, {0, 0, -4}};
+  Mesh m = make_mesh(pts, {{3, 4, 0, 1}, {3, 4, 1, 2}, {3, 4, 2, 0}});
+  const double before = min_dihedral_deg(m);
+  Sliver_options o;
+  o.smoothing = o.perturbation = false;
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.flips_32, 1u);
+  EXPECT_EQ(m.cells.size(), 2u);
+  EXPECT_GT(min_dihedral_deg(m), before);
+}
+
+TEST(SliverFlips, FourFourFlipPicksTheShortDiagonal)
+{
+  // A flattened octahedron cut along pq: bd is the short diagonal.
+  const std::vector<Point> pts = {{1, 0, 0}, {0, 0.25, 0}, {-1, 0, 0}, {0, -0.25, 0}, {0, 0, 1}, {0, 0, -1}};
+  Mesh m = make_mesh(pts, {{4, 5, 0, 1}, {4, 5, 1, 2}, {4, 5, 2, 3}, {4, 5, 3, 0}});
+  const double before = min_dihedral_deg(m);
+  Sliver_options o;
+  o.smoothing = o.perturbation = false;
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.flips_44, 1u);
+  EXPECT_EQ(m.cells.size(), 4u);
+  EXPECT_GT(min_dihedral_deg(m), before);
+  // Every new cell holds the new edge bd (vertices 1 and 3), none holds pq.
+  for(const auto& c : m.cells)
+  {
+    EXPECT_TRUE(std::count(c.begin(), c.end(), 1u) && std::count(c.begin(), c.end(), 3u));
+    EXPECT_FALSE(std::count(c.begin(), c.end(), 4u) && std::count(c.begin(), c.end(), 5u));
+  }
+}
+
+TEST(SliverFlips, NoFlipWhenNothingImproves)
+{
+  // Two good tets: a 2-3 flip is possible but would make them worse.
+  const std::vector<Point> pts = {{1, 0, 0}, {-0.5, 0.875, 0}, {-0.5, -0.875, 0}, {0, 0, 1.5}, {0, 0, -1.5}};
+  Mesh m = make_mesh(pts, {{0, 1, 2, 3}, {0, 1, 2, 4}});
+  Sliver_options o;
+  o.min_dihedral_deg = 60; // mark them anyway
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.flips_23 + r.flips_32 + r.flips_44 + r.vertex_moves, 0u);
+  EXPECT_EQ(m.cells.size(), 2u);
+}
+
+TEST(SliverMoves, InteriorVertexOfAFlatStarIsMoved)
+{
+  // An octahedron split around a centre vertex pushed almost onto a facet:
+  // flips cannot help much, moving the free centre does.
+  std::vector<Point> pts = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0.3, 0.3, 0.35}};
+  std::vector<Mesh::Cell> cells;
+  const int faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for(const auto& f : faces)
+    cells.push_back({Index(f[0]), Index(f[1]), Index(f[2]), 6});
+  Mesh m = make_mesh(pts, cells);
+  Sliver_options o;
+  o.flips = false;
+  const double before = min_dihedral_deg(m);
+  const auto r = check_elimination(m, o);
+  EXPECT_GT(r.vertex_moves, 0u);
+  EXPECT_GT(min_dihedral_deg(m), before + 5);
+
+  // Protecting the centre forbids the move.
+  Mesh p = make_mesh(pts, cells);
+  const std::vector<bool> all(p.points.size(), true);
+  const auto rp = eliminate_slivers_3(p, o, &all);
+  EXPECT_EQ(rp.vertex_moves, 0u);
+  EXPECT_TRUE(p.points[6] == pts[6]);
+  const std::vector<bool> wrong(3, false);
+  EXPECT_THROW(eliminate_slivers_3(p, o, &wrong), Input_error);
+}
+
+// --- Delaunay meshes -------------------------------------------------------------
+
+TEST(SliverDelaunay, JitteredGridLosesItsSlivers)
+{
+  Mesh m = jittered_grid_mesh(12, 1e-3, 7);
+  const auto r = check_elimination(m);
+  ASSERT_GT(r.below_5_before, 0u);
+  EXPECT_LT(r.below_5_after, r.below_5_before);
+  EXPECT_LT(r.below_10_after, r.below_10_before);
+  EXPECT_GT(r.flips_23 + r.flips_32 + r.flips_44, 0u);
+  EXPECT_GT(r.vertex_moves, 0u);
+}
+
+TEST(SliverDelaunay, RandomPointsStayValid)
+{
+  Mesh m = random_points_mesh(3000, 5);
+  const auto r = check_elimination(m);
+  EXPECT_LT(r.below_5_after, r.below_5_before);
+}
+
+TEST(SliverDelaunay, Deterministic)
+{
+  Mesh a = jittered_grid_mesh(8, 1e-3, 3), b = jittered_grid_mesh(8, 1e-3, 3);
+  Sliver_options o;
+  o.seed = 11;
+  const auto ra = eliminate_slivers_3(a, o), rb = eliminate_slivers_3(b, o);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_TRUE(a.points == b.points);
+  EXPECT_EQ(ra.vertex_moves, rb.vertex_moves);
+  EXPECT_EQ(ra.flips_23, rb.flips_23);
+}
+
+// --- Space-Disassembling meshes ---------------------------------------------------
+
+class SliverSpaceDisassembling : public ::testing::TestWithParam<std::pair<const char*, int>>
+{
+};
+
+TEST_P(SliverSpaceDisassembling, ValidBoundaryKeptFewerSlivers)
+{
+  Mesh m = sd_mesh(GetParam().first, GetParam().second);
+  const auto r = check_elimination(m);
+  if(r.below_5_before > 0)
+  {
+    EXPECT_LT(r.below_5_after, r.below_5_before);
+  }
+  EXPECT_LE(r.below_10_after, r.below_10_before);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inputs, SliverSpaceDisassembling,
+                         ::testing::Values(std::make_pair("sphere.off", 10), std::make_pair("sphere.off", 20),
+                                           std::make_pair("femur.off", 10), std::make_pair("femur.off", 20)));
+
+// --- cancellation -------------------------------------------------------------------
+
+namespace {
+struct Stop_after : Default_mesher_visitor
+{
+  int polls_left;
+  mutable int polls = 0;
+  explicit Stop_after(int n) : polls_left(n) {}
+  bool should_stop() const { return polls++ >= polls_left; }
+};
+} // namespace
+
+TEST(SliverCancel, ShouldStopCancelsAndLeavesAValidMesh)
+{
+  Mesh m = jittered_grid_mesh(8, 1e-3, 3);
+  const Mesh before = m;
+  Stop_after stop(0);
+  const auto r = eliminate_slivers_3(m, Sliver_options{}, nullptr, stop);
+  EXPECT_EQ(r.status, Mesh_status::cancelled);
+  EXPECT_GE(stop.polls, 1);
+  EXPECT_EQ(r.flips_23 + r.flips_32 + r.flips_44 + r.vertex_moves, 0u);
+  EXPECT_EQ(m.cells, before.cells);
+  EXPECT_TRUE(check_validity(m).is_valid());
+
+  // Stopped later, the mesh is changed and still valid.
+  Mesh l = jittered_grid_mesh(12, 1e-3, 7);
+  Stop_after late(1);
+  const auto rl = eliminate_slivers_3(l, Sliver_options{}, nullptr, late);
+  EXPECT_EQ(rl.status, Mesh_status::cancelled);
+  EXPECT_GT(rl.flips_23 + rl.flips_32 + rl.flips_44 + rl.vertex_moves, 0u);
+  EXPECT_TRUE(check_validity(l).is_valid());
+}
+
+// --- measurements for doc/sliver_elimination.md (run with
+// --gtest_also_run_disabled_tests --gtest_filter='*Table*') ---------------------------
+
+TEST(SliverMeasure, DISABLED_Table)
+{
+  auto row = [](const std::string& name, Mesh m) {
+    const auto r = eliminate_slivers_3(m);
+    std::printf("| %-22s | %7zu | %6.2f | %6.2f | %5zu | %5zu | %5zu | %5zu | %5zu/%5zu/%5zu | %6zu | %d | %.3f |\n",
+                name.c_str(), m.cells.size(), r.min_dihedral_before, r.min_dihedral_after, r.below_5_before,
+                r.below_5_after, r.below_10_before, r.below_10_after, r.flips_23, r.flips_32, r.flips_44,
+                r.vertex_moves, int(r.passes), r.seconds);
+    EXPECT_TRUE(check_validity(m).is_valid());
+  };
+  std::printf("| mesh | tets after | min before | min after | <5 before | <5 after | <10 before | <10 after | "
+              "flips 2-3/3-2/4-4 | moves | passes | s |\n");
+  for(const char* name : {"sphere.off", "femur.off", "elephant.off"})
+    for(int g : {10, 20})
+      row(std::string(name) + " g=" + std::to_string(g), sd_mesh(name, g));
+  row("jittered grid 20^3", jittered_grid_mesh(20, 1e-3, 7));
+  row("jittered grid 40^3", jittered_grid_mesh(40, 1e-3, 7));
+  row("random 20000", random_points_mesh(20000, 5));
+}
