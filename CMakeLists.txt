@@ -13,7 +13,7 @@ option(RD_BUILD_BENCHMARKS "Build the Google Benchmark suite (if found)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-find_package(CGAL 5.5 REQUIRED)
+find_package(CGAL 5.5 REQUIRED COMPONENTS ImageIO)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # --- the header-only library ------------------------------------------------
@@ -24,6 +24,29 @@ target_include_directories(RevisedDelaunay INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_compile_features(RevisedDelaunay INTERFACE cxx_std_17)
 target_link_libraries(RevisedDelaunay INTERFACE CGAL::CGAL Eigen3::Eigen)
+# Image input (read_image.h): CGAL::Image_3 reads .inr.gz through zlib.
+target_link_libraries(RevisedDelaunay INTERFACE CGAL::CGAL_ImageIO)
+
+# Optional NIfTI-1 input (read_nifti.h), from Debian's libnifti2-dev. Its CMake
+# package config is broken on Debian 12 (it points at missing tools), so the
+# libraries are found by hand. Programs that want NIfTI link RevisedDelaunay::NIfTI.
+option(RD_WITH_NIFTI "Provide RevisedDelaunay::NIfTI when niftiio is found" ON)
+if(RD_WITH_NIFTI)
+  find_path(RD_NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti)
+  find_library(RD_NIFTIIO_LIBRARY niftiio)
+  find_library(RD_ZNZ_LIBRARY znz)
+  find_package(ZLIB)
+  if(RD_NIFTI_INCLUDE_DIR AND RD_NIFTIIO_LIBRARY AND RD_ZNZ_LIBRARY AND ZLIB_FOUND)
+    add_library(RevisedDelaunay_NIfTI INTERFACE)
+    add_library(RevisedDelaunay::NIfTI ALIAS RevisedDelaunay_NIfTI)
+    target_include_directories(RevisedDelaunay_NIfTI INTERFACE ${RD_NIFTI_INCLUDE_DIR})
+    target_link_libraries(RevisedDelaunay_NIfTI INTERFACE RevisedDelaunay ${RD_NIFTIIO_LIBRARY} ${RD_ZNZ_LIBRARY} ZLIB::ZLIB m)
+    target_compile_definitions(RevisedDelaunay_NIfTI INTERFACE REVISED_DELAUNAY_HAS_NIFTI=1)
+    message(STATUS "NIfTI support: ${RD_NIFTIIO_LIBRARY}")
+  else()
+    message(STATUS "niftiio not found (apt install libnifti2-dev): no NIfTI support")
+  endif()
+endif()
 target_compile_definitions(RevisedDelaunay INTERFACE CGAL_EIGEN3_ENABLED)
 
 # --- install and package config ---------------------------------------------

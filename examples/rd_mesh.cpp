@@ -5,24 +5,54 @@
 
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/read_surface.h>
+#include <RevisedDelaunay/revised_delaunay_mesh_3.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
+#include <RevisedDelaunay/surface_from_image.h>
+#include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
+#include <RevisedDelaunay/internal/atomic_file.h>
+
+#include <CGAL/IO/OFF.h>
+
+#include <array>
+#include <optional>
+#include <sstream>
 #include <RevisedDelaunay/write_mesh.h>
 
 #include <iostream>
 #include <string>
 #include <vector>
 
+using namespace RevisedDelaunay;
+using RevisedDelaunay::cli::Quality_columns;
+
 namespace {
 
 const char* usage =
     "usage: rd_mesh INPUT [options]\n"
-    "  INPUT                  closed triangle surface (.off, .obj, .stl, .ply)\n"
+    "  INPUT                  closed triangle surface (.off, .obj, .stl, .ply), or an image\n"
+    "                         (.inr, .inr.gz, .hdr, .nii, .nii.gz) with --label or --threshold\n"
     "  --algorithm A          space | revised | traditional | all   (default: space)\n"
     "  --granularity N        cubes along the longest side of the bounding box (default: 10)\n"
     "  --output FILE          .mesh (Medit), .vtu (VTK), .msh (Gmsh 4.1), .node (TetGen)\n"
     "  --report R             table | json   (default: table, on stdout)\n"
     "  --seed N               random seed of the randomized steps (default: 0)\n"
     "  --repair               fill the holes of an open surface\n"
+    "images (paper §3.1):\n"
+    "  --label L              organ label of a labelled image\n"
+    "  --threshold T          organ = voxels >= T of a gray-level image\n"
+    "  --segmentation S       balloon | marching   (default: balloon)\n"
+    "  --seed-point X,Y,Z     start of the balloon (default: the deepest voxel)\n"
+    "  --save-surface F.off   keep the surface extracted from the image\n"
+    "revised Delaunay (paper §3):\n"
+    "  --surface M            none | refine | simplify | auto: surface optimization to h (default: auto)\n"
+    "  --lattice L            cubic | bcc: preset interior points (default: bcc)\n"
+    "  --jitter X             random disarrangement of the interior points, X relative to the bbox (paper: 1e-4; default: 0)\n"
+    "  --predicates P         exact | inexact (default: exact)\n"
+    "  --location L           walk | grid (default: walk)\n"
+    "  --visibility V         auto | on | off: the visibility check of the Delaunay core (default: auto)\n"
+    "  --slivers S            on | off: sliver elimination (default: on)\n"
+    "traditional Delaunay:\n"
+    "  --drop-outside         drop the tets whose centroid is outside (default: keep the convex hull)\n"
     "  --quiet                no progress on stderr\n"
     "  --help                 this text\n";
 
@@ -36,6 +66,13 @@ struct Options
   long seed = 0;
   bool repair = false;
   bool quiet = false;
+  Revised_delaunay_options revised;
+  bool drop_outside = false;
+  std::optional<long> label;
+  std::optional<double> threshold;
+  std::string segmentation = "balloon";
+  std::optional<std::array<double, 3>> seed_point;
+  std::string save_surface;
 };
 
 Options parse(int argc, char** argv)
@@ -66,6 +103,78 @@ Options parse(int argc, char** argv)
       o.repair = true;
     else if(a == "--quiet")
       o.quiet = true;
+    else if(a == "--surface")
+      o.revised.surface_mode = surface_mode_from_string(value());
+    else if(a == "--lattice")
+    {
+      const std::string v = value();
+      if(v != "cubic" && v != "bcc")
+        throw rd_cli::Usage_error("unknown lattice '" + v + "' (expected cubic or bcc)");
+      o.revised.lattice = (v == "cubic") ? Lattice::cubic : Lattice::bcc;
+    }
+    else if(a == "--jitter")
+    {
+      const double x = rd_cli::parse_double(a, value());
+      if(!(x >= 0))
+        throw Input_error(Input_error_kind::invalid_parameter, "--jitter must be >= 0");
+      o.revised.jitter = x > 0;
+      if(x > 0)
+        o.revised.jitter_magnitude = x;
+    }
+    else if(a == "--predicates")
+    {
+      const std::string v = value();
+      if(v != "exact" && v != "inexact")
+        throw rd_cli::Usage_error("unknown predicates '" + v + "' (expected exact or inexact)");
+      o.revised.predicates = (v == "exact") ? Predicates::exact : Predicates::inexact;
+    }
+    else if(a == "--location")
+    {
+      const std::string v = value();
+      if(v != "walk" && v != "grid")
+        throw rd_cli::Usage_error("unknown location '" + v + "' (expected walk or grid)");
+      o.revised.location = (v == "walk") ? Location::walk : Location::grid;
+    }
+    else if(a == "--visibility")
+    {
+      const std::string v = value();
+      if(v != "auto" && v != "on" && v != "off")
+        throw rd_cli::Usage_error("unknown visibility '" + v + "' (expected auto, on or off)");
+      o.revised.visibility = (v == "auto") ? Visibility::automatic : (v == "on" ? Visibility::on : Visibility::off);
+    }
+    else if(a == "--slivers")
+    {
+      const std::string v = value();
+      if(v != "on" && v != "off")
+        throw rd_cli::Usage_error("unknown slivers '" + v + "' (expected on or off)");
+      o.revised.eliminate_slivers = (v == "on");
+    }
+    else if(a == "--drop-outside")
+      o.drop_outside = true;
+    else if(a == "--label")
+      o.label = rd_cli::parse_int(a, value());
+    else if(a == "--threshold")
+      o.threshold = rd_cli::parse_double(a, value());
+    else if(a == "--segmentation")
+      o.segmentation = value();
+    else if(a == "--save-surface")
+      o.save_surface = value();
+    else if(a == "--seed-point")
+    {
+      std::stringstream ss(value());
+      std::array<double, 3> p{};
+      std::string item;
+      int n = 0;
+      while(std::getline(ss, item, ','))
+      {
+        if(n < 3)
+          p[n] = rd_cli::parse_double(a, item);
+        ++n;
+      }
+      if(n != 3)
+        throw rd_cli::Usage_error("--seed-point expects X,Y,Z");
+      o.seed_point = p;
+    }
     else if(!a.empty() && a[0] == '-')
       throw rd_cli::Usage_error("unknown option " + a);
     else if(o.input.empty())
@@ -82,8 +191,6 @@ Options parse(int argc, char** argv)
   return o;
 }
 
-using namespace RevisedDelaunay;
-using RevisedDelaunay::cli::Quality_columns;
 
 Mesh_result_3<> run_algorithm(const std::string& algorithm, const Surface_mesh_3& surface, const Options& o,
                               rd_cli::Stderr_progress_visitor& visitor)
@@ -94,7 +201,16 @@ Mesh_result_3<> run_algorithm(const std::string& algorithm, const Surface_mesh_3
     so.granularity = o.granularity;
     return space_disassembling_mesh_3(surface, so, visitor);
   }
-  throw std::runtime_error("algorithm '" + algorithm + "' is not yet available");
+  if(algorithm == "revised")
+  {
+    Revised_delaunay_options ro = o.revised;
+    ro.granularity = o.granularity;
+    ro.seed = unsigned(o.seed);
+    return revised_delaunay_mesh_3(surface, ro, visitor);
+  }
+  Traditional_delaunay_options to;
+  to.drop_outside_tets = o.drop_outside;
+  return traditional_delaunay_mesh_3(surface, to, visitor);
 }
 
 } // namespace
@@ -137,10 +253,32 @@ int main(int argc, char** argv)
     visitor.on_stage_begin("read surface");
     CGAL::Real_timer timer;
     timer.start();
-    const Surface_mesh_3 surface = read_surface(o.input, in_options, &in_report);
-    visitor.on_stage_end("read surface", timer.time());
-    for(const std::string& n : in_report.notices)
-      visitor.on_notice(n);
+    Surface_mesh_3 surface;
+    if(is_image_path(o.input))
+    {
+      const Voxel_image_3 image = read_image(o.input);
+      visitor.on_stage_end("read surface", timer.time());
+      for(const std::string& n : image.notices)
+        visitor.on_notice(n);
+      Image_segmentation_options so;
+      so.label = o.label;
+      so.threshold = o.threshold;
+      so.method = o.segmentation;
+      so.seed_point = o.seed_point;
+      Image_segmentation_report sr;
+      surface = segment_image(image, so, &sr, visitor);
+      for(const std::string& n : sr.notices)
+        visitor.on_notice(n);
+    }
+    else
+    {
+      if(o.label || o.threshold)
+        throw Input_error(Input_error_kind::invalid_parameter, "--label and --threshold apply to images only");
+      surface = read_surface(o.input, in_options, &in_report);
+      visitor.on_stage_end("read surface", timer.time());
+      for(const std::string& n : in_report.notices)
+        visitor.on_notice(n);
+    }
 
     const std::vector<std::string> algorithms =
         (o.algorithm == "all") ? std::vector<std::string>{"space", "traditional", "revised"}
@@ -167,6 +305,12 @@ int main(int argc, char** argv)
         write_mesh(o.output, result.mesh);
       columns.emplace_back(algorithm, std::move(q));
     }
+    // Written once the meshing succeeded, like the mesh itself.
+    if(!o.save_surface.empty())
+      internal::write_file_atomically(o.save_surface, [&](std::ostream& os) {
+        if(!CGAL::IO::write_OFF(os, surface, CGAL::parameters::stream_precision(17)))
+          throw Output_error("cannot write the surface to '" + o.save_surface + "'");
+      });
     if(o.report == "json")
       cli::print_quality_json(std::cout, columns);
     else

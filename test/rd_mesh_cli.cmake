@@ -23,8 +23,7 @@ rd_mesh_expect_failure(non_manifold "non-manifold" ${d}/nonmanifold_edge.off)
 rd_mesh_expect_failure(granularity_zero "granularity 0 is out of range" ${d}/cube.off --granularity 0)
 rd_mesh_expect_failure(granularity_huge "granularity 5000 is out of range" ${d}/cube.off --granularity 5000)
 rd_mesh_expect_failure(granularity_not_a_number "expects an integer" ${d}/cube.off --granularity ten)
-rd_mesh_expect_failure(revised_not_yet "not yet available" ${d}/cube.off --algorithm revised)
-rd_mesh_expect_failure(traditional_not_yet "not yet available" ${d}/cube.off --algorithm traditional)
+rd_mesh_expect_failure(unknown_algorithm "unknown algorithm" ${d}/cube.off --algorithm frontal)
 
 add_test(NAME cli.rd_mesh.unknown_option_prints_usage
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--frobnicate"

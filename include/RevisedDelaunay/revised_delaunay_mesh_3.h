@@ -1,0 +1,675 @@
+// The revised Delaunay mesher (paper §3): surface optimization, preset
+// interior points, radial filter, Delaunay insertion, boundary preservation
+// and recovery, sliver elimination.
+#ifndef REVISED_DELAUNAY_REVISED_DELAUNAY_MESH_3_H
+#define REVISED_DELAUNAY_REVISED_DELAUNAY_MESH_3_H
+
+#include <RevisedDelaunay/AABB_inside_oracle_3.h>
+#include <RevisedDelaunay/Delaunay_policies.h>
+#include <RevisedDelaunay/Errors.h>
+#include <RevisedDelaunay/Mesh_result_3.h>
+#include <RevisedDelaunay/Mesher_visitor.h>
+#include <RevisedDelaunay/Surface_mesh_3.h>
+#include <RevisedDelaunay/Tetrahedral_mesh_3.h>
+#include <RevisedDelaunay/delaunay_3.h>
+#include <RevisedDelaunay/optimize_surface_3.h>
+#include <RevisedDelaunay/internal/boundary_recovery.h>
+#include <RevisedDelaunay/internal/preset_points.h>
+#include <RevisedDelaunay/internal/quality_measures.h>
+#include <RevisedDelaunay/internal/radial_filter.h>
+#if __has_include(<RevisedDelaunay/eliminate_slivers_3.h>)
+#include <RevisedDelaunay/eliminate_slivers_3.h>
+#define REVISED_DELAUNAY_HAS_SLIVER_ELIMINATION 1
+#endif
+
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Real_timer.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+namespace RevisedDelaunay {
+
+/// Arithmetic of the Delaunay core (`Exact_predicates` / `Inexact_predicates`).
+enum class Predicates { exact, inexact };
+/// Point location of the Delaunay core (`Walk_location` / `Grid_location`).
+enum class Location { walk, grid };
+/// The paper's visibility check: the core's default for the predicates, or forced.
+enum class Visibility { automatic, on, off };
+
+inline const char* to_string(Predicates p) { return p == Predicates::exact ? "exact" : "inexact"; }
+inline const char* to_string(Location l) { return l == Location::walk ? "walk" : "grid"; }
+inline const char* to_string(Visibility v)
+{
+  return v == Visibility::automatic ? "auto" : (v == Visibility::on ? "on" : "off");
+}
+
+/*!
+ * \brief Settings of `revised_delaunay_mesh_3()`. Defaults and their
+ * measured reasons are in doc/revised_delaunay.md.
+ */
+struct Revised_delaunay_options
+{
+  /// Cubes along the longest side of the surface's bounding box: h = side / g.
+  int granularity = 10;
+  /// §3.2: what the surface optimization may do (target edge length h).
+  Surface_mode surface_mode = Surface_mode::automatic;
+  /// §3.4: lattice of the preset interior points (bcc: far fewer slivers).
+  Lattice lattice = Lattice::bcc;
+  /// §3.5: move the interior points (never the surface points) at random.
+  bool jitter = false;
+  /// Jitter amplitude, relative to the diagonal of the points' box (the paper's 1e-4).
+  double jitter_magnitude = 1e-4;
+  unsigned seed = 0;
+  Predicates predicates = Predicates::exact;
+  Location location = Location::walk;
+  Visibility visibility = Visibility::automatic;
+  /// §3.6: drop interior points closer to the surface than this fraction of h.
+  double surface_margin = 0.3;
+  /// Drop interior points inside a surface facet's diametral ball scaled by
+  /// this factor (0: off), so that they do not break surface facets.
+  double facet_protection = 1.0;
+  /// §3.8: recover the missing surface facets and cut along the surface.
+  bool recover_boundary = true;
+  /// Rounds of the recovery (each drops the interior points in the way).
+  int recovery_rounds = 6;
+  /// §3.9: flips and smoothing of the interior (sliver engineer's function).
+  bool eliminate_slivers = true;
+};
+
+/// What `revised_delaunay_mesh_3()` did, step by step.
+struct Revised_delaunay_report
+{
+  // §3.2
+  std::string surface_applied = "none";
+  std::size_t surface_vertices = 0, surface_facets = 0;
+  double spacing = 0; ///< h
+  // §3.4 - 3.6
+  std::size_t points_preset = 0;
+  std::size_t points_inside = 0;        ///< passed the radial test
+  std::size_t points_dropped_margin = 0;
+  std::size_t points_dropped_protection = 0;
+  std::size_t points_dropped_recovery = 0; ///< dropped because they blocked a facet
+  std::size_t interior_points_offered = 0; ///< given to the core in the last round
+  std::size_t interior_points_inserted = 0;
+  std::size_t surface_points_inserted = 0;
+  // §3.7 - 3.8
+  std::size_t points_failed = 0;     ///< not inserted (inexact predicates)
+  std::size_t lost_vertices = 0;     ///< swallowed by a core (events)
+  std::size_t lost_reinserted = 0;
+  std::size_t lost_remaining = 0;    ///< lost surface vertices never re-inserted
+  std::size_t tets_before_cut = 0;   ///< of the whole cube
+  std::size_t tets_removed_outside = 0;
+  std::size_t centroid_disagreements = 0; ///< cut across the surface, not by the centroid
+  std::size_t missing_facets_found = 0;   ///< after the first insertion
+  std::size_t facets_recovered = 0;
+  std::size_t facets_still_missing = 0;
+  std::size_t recovery_rounds = 0;
+  std::size_t steiner_points = 0;         ///< interior Steiner points (never on the surface)
+  std::size_t flips = 0;                  ///< 2-3 and 3-2 flips of the recovery
+  std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
+  std::size_t adjacency_errors_before = 0;
+  bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
+  // §3.9
+  bool slivers_eliminated = false;
+  double min_dihedral_before = 0, min_dihedral_after = 0;
+  std::size_t below_5_before = 0, below_5_after = 0, below_10_before = 0, below_10_after = 0;
+
+  /// One line per step, as also put in `Mesh_result_3::notices`.
+  std::vector<std::string> lines() const
+  {
+    std::vector<std::string> l;
+    auto s = [](std::size_t v) { return std::to_string(v); };
+    l.push_back("surface: " + surface_applied + " (" + s(surface_vertices) + " vertices, " + s(surface_facets) +
+                " facets), h = " + std::to_string(spacing));
+    l.push_back("preset points: " + s(points_preset) + ", inside " + s(points_inside) + ", dropped by margin " +
+                s(points_dropped_margin) + ", by facet protection " + s(points_dropped_protection) +
+                ", by recovery " + s(points_dropped_recovery));
+    l.push_back("inserted: " + s(surface_points_inserted) + " surface points, " + s(interior_points_inserted) +
+                " of " + s(interior_points_offered) + " interior points, " + s(points_failed) + " failed");
+    l.push_back("lost vertices: " + s(lost_vertices) + ", re-inserted " + s(lost_reinserted) +
+                ", surface vertices still lost " + s(lost_remaining));
+    l.push_back("boundary: " + s(missing_facets_found) + " missing facets found, " + s(facets_recovered) +
+                " recovered, " + s(facets_still_missing) + " still missing, " + s(steiner_points) +
+                " interior Steiner points, " + s(flips) + " flips, " + s(recovery_rounds) + " rounds, " +
+                s(adjacency_errors_before) + "/" + s(adjacency_errors) + " adjacency errors");
+    l.push_back("cut: " + s(tets_removed_outside) + " of " + s(tets_before_cut) + " tets removed (" +
+                (boundary_is_surface ? "across the surface facets" : "by centroid test") + "), " +
+                s(centroid_disagreements) + " differ from the centroid test");
+    if(slivers_eliminated)
+      l.push_back("slivers: min dihedral " + std::to_string(min_dihedral_before) + " -> " +
+                  std::to_string(min_dihedral_after) + " deg, tets < 5 deg " + s(below_5_before) + " -> " +
+                  s(below_5_after) + ", < 10 deg " + s(below_10_before) + " -> " + s(below_10_after));
+    return l;
+  }
+};
+
+namespace internal {
+
+/// A type carried as a value, to hand a Delaunay_3 instantiation to a generic lambda.
+template <class T>
+struct Type_tag
+{
+  using type = T;
+};
+
+/*!
+ * The one place where the run-time choice of predicates, location and
+ * visibility becomes a `Delaunay_3` instantiation: calls `f(Type_tag<D>())`.
+ */
+template <class GT, class F>
+decltype(auto) dispatch_delaunay(Predicates p, Location l, Visibility v, F&& f)
+{
+  auto with_visibility = [&](auto pred, auto loc) -> decltype(auto) {
+    using P = typename decltype(pred)::type;
+    using L = typename decltype(loc)::type;
+    if(v == Visibility::on)
+      return f(Type_tag<Delaunay_3<GT, P, L, Visibility_check>>());
+    if(v == Visibility::off)
+      return f(Type_tag<Delaunay_3<GT, P, L, No_visibility_check>>());
+    return f(Type_tag<Delaunay_3<GT, P, L>>());
+  };
+  auto with_location = [&](auto pred) -> decltype(auto) {
+    if(l == Location::grid)
+      return with_visibility(pred, Type_tag<Grid_location>());
+    return with_visibility(pred, Type_tag<Walk_location>());
+  };
+  if(p == Predicates::inexact)
+    return with_location(Type_tag<Inexact_predicates>());
+  return with_location(Type_tag<Exact_predicates>());
+}
+
+/// Min dihedral (degrees) and counts of tets under 5 and 10 degrees.
+template <class GT>
+void dihedral_summary(const Tetrahedral_mesh_3<GT>& m, double& min_deg, std::size_t& below5, std::size_t& below10)
+{
+  min_deg = 180;
+  below5 = below10 = 0;
+  for(const auto& c : m.cells)
+  {
+    const Tet_measures t = tet_measures(m.points[c[0]], m.points[c[1]], m.points[c[2]], m.points[c[3]]);
+    const double d = qm::to_degrees(t.min_dihedral);
+    min_deg = std::min(min_deg, d);
+    below5 += d < 5;
+    below10 += d < 10;
+  }
+}
+
+template <class Visitor>
+class Revised_mesher_3
+{
+  using GT = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Point_3 = GT::Point_3;
+  using Mesh = Tetrahedral_mesh_3<GT>;
+  using Oracle = AABB_inside_oracle_3<Surface_mesh_3, GT>;
+
+public:
+  Revised_mesher_3(const Surface_mesh_3& input, const Revised_delaunay_options& options, Visitor& visitor)
+    : m_input(input), m_options(options), m_visitor(visitor)
+  {
+    check_granularity(options.granularity);
+    if(!(options.jitter_magnitude >= 0) || !std::isfinite(options.jitter_magnitude))
+      throw Input_error(Input_error_kind::invalid_parameter, "jitter magnitude must be finite and >= 0");
+    if(!(options.surface_margin >= 0) || !(options.surface_margin < 1))
+      throw Input_error(Input_error_kind::invalid_parameter, "surface margin must be in [0, 1) (a fraction of h)");
+    if(!(options.facet_protection >= 0) || !std::isfinite(options.facet_protection))
+      throw Input_error(Input_error_kind::invalid_parameter, "facet protection must be finite and >= 0");
+  }
+
+  Mesh_result_3<GT> run(Revised_delaunay_report& report)
+  {
+    Mesh_result_3<GT> result;
+    m_report = Revised_delaunay_report();
+    const bool done = stage(result, "optimize surface", [&] { return optimize(result); }) &&
+                      stage(result, "preset interior points", [&] { return preset(); }) &&
+                      stage(result, "Delaunay insertion and boundary recovery", [&] { return insert_and_recover(); }) &&
+                      stage(result, "cut outside tets", [&] { return cut(); }) &&
+                      stage(result, "eliminate slivers", [&] { return slivers(result); });
+    report = m_report;
+    if(!done)
+    {
+      result.status = Mesh_status::cancelled;
+      return result;
+    }
+    for(const std::string& l : m_report.lines())
+      result.notices.push_back(l);
+    result.mesh = std::move(m_mesh);
+    return result;
+  }
+
+private:
+  template <class F>
+  bool stage(Mesh_result_3<GT>& result, const char* name, F f)
+  {
+    if(m_visitor.should_stop())
+      return false;
+    m_visitor.on_stage_begin(name);
+    CGAL::Real_timer timer;
+    timer.start();
+    const bool ok = f();
+    timer.stop();
+    m_visitor.on_stage_end(name, timer.time());
+    result.stage_times.push_back({name, timer.time()});
+    return ok;
+  }
+
+  // §3.2
+  bool optimize(Mesh_result_3<GT>& result)
+  {
+    m_h = granularity_spacing(m_input, m_options.granularity);
+    Surface_optimization_options so;
+    so.mode = m_options.surface_mode;
+    so.target_edge_length = m_h;
+    Surface_optimization_report sr;
+    m_surface = optimize_surface_3(m_input, so, &sr);
+    for(const std::string& n : sr.notices)
+      result.notices.push_back("surface: " + n);
+    m_report.surface_applied = sr.applied;
+    m_report.spacing = m_h;
+    m_report.surface_vertices = m_surface.number_of_vertices();
+    m_report.surface_facets = m_surface.number_of_faces();
+    // Surface points and facets by vertex index (Surface_mesh indices are dense
+    // after optimize_surface_3, which returns a fresh mesh; collect_garbage anyway).
+    m_surface.collect_garbage();
+    for(auto v : m_surface.vertices())
+      m_surface_points.push_back(m_surface.point(v));
+    for(auto f : m_surface.faces())
+    {
+      auto h = m_surface.halfedge(f);
+      m_facets.push_back({Index(m_surface.source(h)), Index(m_surface.target(h)),
+                          Index(m_surface.target(m_surface.next(h)))});
+    }
+    m_oracle.reset(new Oracle(m_surface));
+    return true;
+  }
+
+  // §3.4 - §3.6
+  bool preset()
+  {
+    const std::vector<Point_3> lattice =
+        preset_points<Point_3>(CGAL::Polygon_mesh_processing::bbox(m_input), m_options.granularity, m_options.lattice);
+    Radial_filter_counts counts;
+    m_interior = radial_filter(*m_oracle, m_surface, lattice, m_options.surface_margin * m_h,
+                               m_options.facet_protection, counts);
+    m_report.points_preset = counts.preset;
+    m_report.points_inside = counts.inside;
+    m_report.points_dropped_margin = counts.margin;
+    m_report.points_dropped_protection = counts.protection;
+    return !m_visitor.should_stop();
+  }
+
+  // §3.7: surface points (never moved) then interior points, into a fresh core;
+  // the working mesh gets the whole cube, vertices numbered as in the core.
+  template <class D>
+  void build(const std::vector<char>& dropped)
+  {
+    CGAL::Bbox_3 box = D::bbox_of(m_surface_points);
+    D dt(box);
+    dt.set_reinsert_lost(false);
+    const Insert_report rs = dt.insert(m_surface_points);
+    std::vector<Point_3> interior;
+    std::vector<Index> interior_id;
+    for(Index i = 0; i < m_interior.size(); ++i)
+      if(!dropped[i])
+      {
+        interior.push_back(m_interior[i]);
+        interior_id.push_back(i);
+      }
+    Disarrangement_options jitter;
+    jitter.magnitude = m_options.jitter ? m_options.jitter_magnitude : 0.0;
+    jitter.seed = m_options.seed;
+    const Index first_interior = static_cast<Index>(dt.number_of_vertices());
+    const Insert_report ri = dt.insert(interior, nullptr, jitter);
+    m_report.lost_vertices = dt.statistics().vertices_lost;
+    m_report.lost_reinserted = dt.reinsert_lost_vertices();
+    m_report.interior_points_offered = interior.size();
+    m_report.surface_points_inserted = rs.inserted;
+    m_report.interior_points_inserted = ri.inserted;
+    m_report.points_failed = rs.failed + ri.failed + rs.duplicates + ri.duplicates;
+    m_report.lost_remaining = 0;
+    std::vector<char> lost(dt.number_of_vertices(), 0);
+    for(Index v : dt.lost_vertices())
+    {
+      lost[v] = 1;
+      m_report.lost_remaining += (v < first_interior);
+    }
+
+    m_work = Working_mesh<Point_3>();
+    const std::size_t nv = dt.number_of_vertices();
+    m_work.points.resize(nv);
+    m_vertex_kind.assign(nv, no_index);
+    m_vertex_interior.assign(nv, no_index);
+    for(Index v = 0; v < nv; ++v)
+    {
+      m_work.points[v] = dt.point(v);
+      if(dt.is_corner(v) || lost[v])
+        continue;
+      if(v < first_interior)
+        m_vertex_kind[v] = dt.input_index(v); // surface vertex index
+      else
+        m_vertex_interior[v] = interior_id[dt.input_index(v)];
+    }
+    // Surface vertex -> core vertex, to state facets in core indices.
+    m_surface_vertex.assign(m_surface_points.size(), no_index);
+    for(Index v = 0; v < nv; ++v)
+      if(m_vertex_kind[v] != no_index)
+        m_surface_vertex[m_vertex_kind[v]] = v;
+    std::vector<Index> cell_id(dt.cell_capacity(), no_index);
+    for(Index c = 0; c < dt.cell_capacity(); ++c)
+      if(dt.is_cell(c))
+      {
+        cell_id[c] = static_cast<Index>(m_work.cells.size());
+        m_work.cells.push_back({dt.vertex(c, 0), dt.vertex(c, 1), dt.vertex(c, 2), dt.vertex(c, 3)});
+      }
+    m_work.neighbors.resize(m_work.cells.size());
+    m_work.alive.assign(m_work.cells.size(), 1);
+    for(Index c = 0; c < dt.cell_capacity(); ++c)
+      if(dt.is_cell(c))
+        for(int i = 0; i < 4; ++i)
+        {
+          const Index nb = dt.neighbor(c, i);
+          m_work.neighbors[cell_id[c]][i] = nb == no_index ? no_index : cell_id[nb];
+        }
+    m_corners = D::number_of_corners;
+  }
+
+  void state_facets()
+  {
+    m_core_facets.clear();
+    m_surface_faces.clear();
+    for(const auto& f : m_facets)
+    {
+      const Index a = m_surface_vertex[f[0]], b = m_surface_vertex[f[1]], c = m_surface_vertex[f[2]];
+      m_core_facets.push_back(a == no_index || b == no_index || c == no_index ? Triple{no_index, no_index, no_index}
+                                                                               : sorted_triple(a, b, c));
+      m_surface_faces.insert(m_core_facets.back());
+    }
+  }
+
+  bool insert_and_recover()
+  {
+    std::vector<char> dropped(m_interior.size(), 0);
+    return dispatch_delaunay<GT>(m_options.predicates, m_options.location, m_options.visibility, [&](auto tag) {
+      using D = typename decltype(tag)::type;
+      build<D>(dropped);
+      state_facets();
+      std::vector<Index> missing = missing_facets(m_work, m_core_facets);
+      m_report.missing_facets_found = missing.size();
+      std::size_t rounds = 0;
+      while(m_options.recover_boundary && !missing.empty() && int(rounds) < m_options.recovery_rounds)
+      {
+        if(m_visitor.should_stop())
+          return false;
+        ++rounds;
+        // Interior points in the diametral ball (enlarged a little more each
+        // round) of a missing facet are in its way: drop them and rebuild.
+        const double scale = 1.0 + 0.25 * rounds;
+        std::size_t newly = drop_blockers(missing, scale, dropped);
+        if(newly == 0)
+          break;
+        m_report.points_dropped_recovery += newly;
+        build<D>(dropped);
+        state_facets();
+        missing = missing_facets(m_work, m_core_facets);
+      }
+      if(m_options.recover_boundary && !missing.empty())
+        missing = recover_by_flips(missing);
+      m_report.recovery_rounds = rounds;
+      m_report.facets_still_missing = missing.size();
+      m_report.facets_recovered = m_report.missing_facets_found - std::min(m_report.missing_facets_found, missing.size());
+      return true;
+    });
+  }
+
+  // Flips, then Steiner points on the inner side, facet by facet, a few passes.
+  std::vector<Index> recover_by_flips(std::vector<Index> missing)
+  {
+    m_report.adjacency_errors_before = adjacency_errors(m_work);
+    Facet_recovery<GT> recovery(m_work, m_surface_faces, m_vertex_kind);
+    for(int pass = 0; pass < 4 && !missing.empty(); ++pass)
+    {
+      std::vector<Index> still;
+      for(Index f : missing)
+      {
+        const auto& t = m_facets[f];
+        const Index a = m_surface_vertex[t[0]], b = m_surface_vertex[t[1]], c = m_surface_vertex[t[2]];
+        if(a == no_index || b == no_index || c == no_index || !recovery.recover(a, b, c, 24, 4))
+          still.push_back(f);
+      }
+      // A later facet's flips may have helped an earlier one: re-check all.
+      missing = missing_facets(m_work, m_core_facets);
+      if(still.size() == missing.size() && pass > 0)
+        break;
+    }
+    m_report.adjacency_errors = adjacency_errors(m_work);
+    m_report.steiner_points = recovery.counts().steiner_points;
+    m_report.flips = recovery.counts().flips23 + recovery.counts().flips32;
+    return missing;
+  }
+
+  std::size_t drop_blockers(const std::vector<Index>& missing, double scale, std::vector<char>& dropped)
+  {
+    std::vector<std::array<double, 4>> balls; // centre, squared radius
+    for(Index f : missing)
+    {
+      std::array<double, 3> c;
+      double r2;
+      const auto& t = m_facets[f];
+      diametral_ball(m_surface_points[t[0]], m_surface_points[t[1]], m_surface_points[t[2]], c, r2);
+      balls.push_back({c[0], c[1], c[2], r2 * scale * scale});
+    }
+    std::size_t newly = 0;
+    for(Index i = 0; i < m_interior.size(); ++i)
+    {
+      if(dropped[i])
+        continue;
+      const double x = CGAL::to_double(m_interior[i].x()), y = CGAL::to_double(m_interior[i].y()),
+                   z = CGAL::to_double(m_interior[i].z());
+      for(const auto& b : balls)
+      {
+        const double dx = x - b[0], dy = y - b[1], dz = z - b[2];
+        if(dx * dx + dy * dy + dz * dz < b[3])
+        {
+          dropped[i] = 1;
+          ++newly;
+          break;
+        }
+      }
+    }
+    return newly;
+  }
+
+  // §3.8: the cut. Across the surface facets when all are faces, else the
+  // paper's centroid test cell by cell.
+  bool cut()
+  {
+    const std::size_t n = m_work.cells.size();
+    std::vector<char> seed(n, 0), centroid_in(n, 0);
+    std::vector<double> volume(n, 0);
+    for(Index c = 0; c < n; ++c)
+    {
+      if(!m_work.alive[c])
+        continue;
+      const auto& t = m_work.cells[c];
+      double s[3] = {0, 0, 0};
+      for(Index v : t)
+      {
+        seed[c] = seed[c] || v < m_corners;
+        s[0] += CGAL::to_double(m_work.points[v].x());
+        s[1] += CGAL::to_double(m_work.points[v].y());
+        s[2] += CGAL::to_double(m_work.points[v].z());
+      }
+      if(!seed[c])
+        centroid_in[c] = (*m_oracle)(Point_3(s[0] / 4, s[1] / 4, s[2] / 4)) == CGAL::ON_BOUNDED_SIDE;
+      volume[c] = std::abs(internal::orientation_det(m_work.points[t[0]], m_work.points[t[1]], m_work.points[t[2]],
+                                                      m_work.points[t[3]]));
+    }
+    std::vector<char> inside;
+    m_report.boundary_is_surface = m_options.recover_boundary && m_report.facets_still_missing == 0 &&
+                                   m_report.lost_remaining == 0;
+    if(m_report.boundary_is_surface)
+    {
+      std::size_t components = 0;
+      inside = classify_cells(m_work, m_surface_faces, seed, centroid_in, volume, components,
+                              m_report.centroid_disagreements);
+    }
+    else
+      inside = centroid_in; // the paper's test, cell by cell
+    extract(inside);
+    return !m_visitor.should_stop();
+  }
+
+  void extract(const std::vector<char>& inside)
+  {
+    const std::size_t n = m_work.cells.size();
+    // Extract the inside cells; keep vertex order (deterministic), drop unused.
+    m_mesh.clear();
+    std::vector<Index> new_id(m_work.points.size(), no_index);
+    std::size_t alive = 0, kept = 0;
+    for(Index c = 0; c < n; ++c)
+    {
+      if(!m_work.alive[c])
+        continue;
+      ++alive;
+      if(!inside[c])
+        continue;
+      ++kept;
+      for(Index v : m_work.cells[c])
+        new_id[v] = 0;
+    }
+    m_report.tets_before_cut = alive;
+    m_report.tets_removed_outside = alive - kept;
+    for(Index v = 0; v < m_work.points.size(); ++v)
+      if(new_id[v] == 0)
+      {
+        new_id[v] = static_cast<Index>(m_mesh.points.size());
+        m_mesh.points.push_back(m_work.points[v]);
+        m_mesh.input_vertex.push_back(m_vertex_kind[v]);
+      }
+    for(Index c = 0; c < n; ++c)
+      if(m_work.alive[c] && inside[c])
+      {
+        const auto& t = m_work.cells[c];
+        m_mesh.cells.push_back({new_id[t[0]], new_id[t[1]], new_id[t[2]], new_id[t[3]]});
+      }
+    m_mesh.update_adjacency();
+    tag_boundary();
+  }
+
+  /// Sets each boundary facet's input_facet to the surface facet it is.
+  void tag_boundary()
+  {
+    std::unordered_map<Triple, Index, Triple_hash> facet_of;
+    for(Index f = 0; f < m_facets.size(); ++f)
+    {
+      const auto& t = m_facets[f];
+      facet_of.emplace(sorted_triple(t[0], t[1], t[2]), f);
+    }
+    for(Boundary_facet& b : m_mesh.boundary)
+    {
+      const Index a = m_mesh.input_vertex[b.vertices[0]], c = m_mesh.input_vertex[b.vertices[1]],
+                  d = m_mesh.input_vertex[b.vertices[2]];
+      b.input_facet = no_index;
+      if(a == no_index || c == no_index || d == no_index)
+        continue;
+      auto it = facet_of.find(sorted_triple(a, c, d));
+      if(it != facet_of.end())
+        b.input_facet = it->second;
+    }
+  }
+
+  // §3.9
+  bool slivers(Mesh_result_3<GT>& result)
+  {
+    dihedral_summary(m_mesh, m_report.min_dihedral_before, m_report.below_5_before, m_report.below_10_before);
+    m_report.min_dihedral_after = m_report.min_dihedral_before;
+    m_report.below_5_after = m_report.below_5_before;
+    m_report.below_10_after = m_report.below_10_before;
+    if(!m_options.eliminate_slivers)
+      return true;
+#ifdef REVISED_DELAUNAY_HAS_SLIVER_ELIMINATION
+    std::vector<bool> protect(m_mesh.points.size(), false);
+    for(const Boundary_facet& b : m_mesh.boundary)
+      for(Index v : b.vertices)
+        protect[v] = true;
+    Sliver_options so;
+    eliminate_slivers_3(m_mesh, so, &protect, m_visitor);
+    tag_boundary();
+    m_report.slivers_eliminated = true;
+    dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);
+#else
+    result.notices.push_back("slivers: eliminate_slivers_3.h is not available, step skipped");
+#endif
+    (void)result;
+    return true;
+  }
+
+  const Surface_mesh_3& m_input;
+  Revised_delaunay_options m_options;
+  Visitor& m_visitor;
+  Revised_delaunay_report m_report;
+  double m_h = 0;
+  Surface_mesh_3 m_surface;
+  std::vector<Point_3> m_surface_points;
+  std::vector<std::array<Index, 3>> m_facets; // surface vertex indices, outward
+  std::unique_ptr<Oracle> m_oracle;
+  std::vector<Point_3> m_interior;
+  Working_mesh<Point_3> m_work;
+  std::vector<Index> m_vertex_kind;     // core vertex -> surface vertex or no_index
+  std::vector<Index> m_vertex_interior; // core vertex -> interior point or no_index
+  std::vector<Index> m_surface_vertex;  // surface vertex -> core vertex
+  std::vector<Triple> m_core_facets;
+  std::unordered_set<Triple, Triple_hash> m_surface_faces;
+  Index m_corners = 8;
+  Mesh m_mesh;
+};
+
+} // namespace internal
+
+/*!
+ * \ingroup PkgRevisedDelaunay
+ * \brief The revised Delaunay mesh of the volume bounded by `surface`
+ * (paper §3), a closed, outward-oriented triangle mesh (check it first with
+ * `prepare_surface()`).
+ *
+ * The mesh's boundary facets carry the index of the (optimized) surface
+ * facet they are in `input_facet`, its vertices the surface vertex they are
+ * in `input_vertex`. The step-by-step report is in `report` (if not null) and,
+ * as lines, in the result's notices.
+ * \throws Input_error for options out of range.
+ */
+template <class TriangleMesh, class Visitor>
+Mesh_result_3<> revised_delaunay_mesh_3(const TriangleMesh& surface, const Revised_delaunay_options& options,
+                                        Visitor& visitor, Revised_delaunay_report* report = nullptr)
+{
+  Revised_delaunay_report local;
+  if constexpr(std::is_same<TriangleMesh, Surface_mesh_3>::value)
+    return internal::Revised_mesher_3<Visitor>(surface, options, visitor).run(report ? *report : local);
+  else
+  {
+    Surface_mesh_3 copy;
+    CGAL::copy_face_graph(surface, copy);
+    return internal::Revised_mesher_3<Visitor>(copy, options, visitor).run(report ? *report : local);
+  }
+}
+
+template <class TriangleMesh>
+Mesh_result_3<> revised_delaunay_mesh_3(const TriangleMesh& surface, const Revised_delaunay_options& options = {},
+                                        Revised_delaunay_report* report = nullptr)
+{
+  Default_mesher_visitor visitor;
+  return revised_delaunay_mesh_3(surface, options, visitor, report);
+}
+
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_REVISED_DELAUNAY_MESH_3_H

@@ -1,0 +1,464 @@
+// From a medical image to a closed triangle surface of one organ (paper
+// §3.1): balloon segmentation, or the marching iso-surface as a reference,
+// both smoothed by butterfly subdivision, and the measures that compare them
+// (the paper's Fig. 4).
+#ifndef REVISED_DELAUNAY_SURFACE_FROM_IMAGE_H
+#define REVISED_DELAUNAY_SURFACE_FROM_IMAGE_H
+
+#include <RevisedDelaunay/Errors.h>
+#include <RevisedDelaunay/Mesher_visitor.h>
+#include <RevisedDelaunay/Surface_mesh_3.h>
+#include <RevisedDelaunay/butterfly_subdivision.h>
+#include <RevisedDelaunay/internal/balloon.h>
+#include <RevisedDelaunay/internal/hausdorff.h>
+#include <RevisedDelaunay/internal/label_volume.h>
+#include <RevisedDelaunay/read_image.h>
+#include <RevisedDelaunay/read_surface.h>
+
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Real_timer.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace RevisedDelaunay {
+
+/// How to get the organ's surface from an image.
+struct Image_segmentation_options
+{
+  /// Labelled image: the organ is the voxels of this value.
+  std::optional<long> label;
+  /// Gray-level image: the organ is the voxels at or above this intensity ...
+  std::optional<double> threshold;
+  /// ... or within this window [lo, hi].
+  std::optional<std::array<double, 2>> window;
+  /// "balloon" (paper §3.1) or "marching" (the iso-surface reference).
+  std::string method = "balloon";
+  /// Where the balloon starts, in world units; default: the deepest voxel of
+  /// the organ (largest distance to the outside).
+  std::optional<std::array<double, 3>> seed_point;
+  /// Edge length of the balloon before subdivision (world units); 0: twice
+  /// the mean voxel spacing.
+  double target_edge_length = 0;
+  /// Rounds of butterfly subdivision applied to either surface.
+  int butterfly_rounds = 1;
+  /// Refuse an organ that is not genus 0 (the balloon cannot represent it).
+  bool check_topology = true;
+  /// The balloon's forces and schedule (its target_edge_length is ignored).
+  Balloon_parameters balloon;
+};
+
+/// What the segmentation found and did.
+struct Image_segmentation_report
+{
+  std::vector<std::string> notices;
+  std::string selection;         ///< e.g. "label 255"
+  std::size_t voxels = 0;        ///< voxels of the organ (the component kept)
+  std::size_t components = 0;    ///< 26-connected components of the selection
+  long euler_characteristic = 0; ///< of the organ's voxels (1 for genus 0)
+  double label_volume = 0;       ///< voxels x voxel volume
+  Balloon_report balloon;
+  double seconds = 0;
+};
+
+namespace internal {
+
+inline std::string describe_selection(const Image_segmentation_options& o)
+{
+  if(o.label)
+    return "label " + std::to_string(*o.label);
+  if(o.threshold)
+    return "intensity >= " + std::to_string(*o.threshold);
+  return "intensity in [" + std::to_string((*o.window)[0]) + ", " + std::to_string((*o.window)[1]) + "]";
+}
+
+/// The organ's voxels, checked, and the voxel the balloon starts from.
+struct Organ
+{
+  Label_volume volume;
+  long seed = -1; // crop id
+  double depth = 0; // distance from the seed's centre to the outside
+};
+
+inline Organ prepare_organ(const Voxel_image_3& image, const Image_segmentation_options& o,
+                           Image_segmentation_report& r)
+{
+  const int modes = int(bool(o.label)) + int(bool(o.threshold)) + int(bool(o.window));
+  if(modes != 1)
+    throw Input_error(Input_error_kind::invalid_parameter,
+                      modes == 0 ? "no organ selected: give a label (labelled image) or a threshold or window (gray-level image)"
+                                 : "give only one of label, threshold and window");
+  if(o.window && !((*o.window)[0] <= (*o.window)[1]))
+    throw Input_error(Input_error_kind::invalid_parameter, "the intensity window is empty (lo > hi)");
+  if(o.label && !image.integral)
+    r.notices.push_back(image.name + " stores " + image.voxel_type + " values: label " + std::to_string(*o.label) +
+                        " selects the voxels equal to it");
+  r.selection = describe_selection(o);
+  const auto selected = [&](float v) {
+    if(o.label)
+      return double(v) == double(*o.label);
+    if(o.threshold)
+      return double(v) >= *o.threshold;
+    return double(v) >= (*o.window)[0] && double(v) <= (*o.window)[1];
+  };
+  const long margin = 2 + long(std::ceil(3 * std::max(o.balloon.sigma, 0.0)));
+  Organ organ;
+  organ.volume = extract_region(image, selected, margin, r.selection);
+  Label_volume& v = organ.volume;
+
+  long seed = -1;
+  if(o.seed_point)
+  {
+    const auto& s = *o.seed_point;
+    long idx[3];
+    for(int a = 0; a < 3; ++a)
+    {
+      const double u = (s[a] - image.origin[a]) / image.spacing[a];
+      if(!(u > -0.5 && u < double(image.dims[a]) - 0.5))
+        throw Input_error(Input_error_kind::invalid_parameter,
+                          "seed point (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) + ", " +
+                            std::to_string(s[2]) + ") is outside " + image.name);
+      idx[a] = long(std::floor(u + 0.5)) - v.offset[a];
+    }
+    if(!v.inside(idx[0], idx[1], idx[2]))
+    {
+      const long gi = idx[0] + v.offset[0], gj = idx[1] + v.offset[1], gk = idx[2] + v.offset[2];
+      throw Input_error(Input_error_kind::invalid_parameter,
+                        "seed point (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) + ", " + std::to_string(s[2]) +
+                          ") is outside the organ (" + r.selection + "): its voxel (" + std::to_string(gi) + ", " +
+                          std::to_string(gj) + ", " + std::to_string(gk) + ") has value " +
+                          std::to_string(image.value(std::size_t(gi), std::size_t(gj), std::size_t(gk))));
+    }
+    seed = v.id(idx[0], idx[1], idx[2]);
+  }
+  const std::size_t total = v.count;
+  std::size_t kept = 0;
+  r.components = keep_component(v, seed, kept);
+  r.voxels = kept;
+  if(r.components > 1)
+    r.notices.push_back(r.selection + " has " + std::to_string(r.components) +
+                        " connected components; the one " + (seed >= 0 ? "holding the seed" : "largest") + " is kept (" +
+                        std::to_string(kept) + " of " + std::to_string(total) + " voxels)");
+  r.label_volume = double(kept) * v.voxel_volume();
+  r.euler_characteristic = euler_characteristic(v);
+  if(o.check_topology && r.euler_characteristic != 1)
+    throw Input_error(Input_error_kind::invalid_parameter,
+                      r.selection + " is not genus 0: the Euler characteristic of its voxels is " +
+                        std::to_string(r.euler_characteristic) +
+                        " (1 - handles + cavities; a ball has 1), and a balloon is a sphere by construction");
+
+  const std::vector<double> d2 = squared_distance_to_outside(v);
+  if(seed < 0)
+    seed = long(std::max_element(d2.begin(), d2.end()) - d2.begin()); // the first deepest voxel
+  organ.seed = seed;
+  organ.depth = std::sqrt(d2[std::size_t(seed)]);
+  return organ;
+}
+
+inline double default_edge_length(const Voxel_image_3& image)
+{
+  return 2.0 * (image.spacing[0] + image.spacing[1] + image.spacing[2]) / 3.0;
+}
+
+/// The marching-tetrahedra iso-surface of the organ, largest component.
+inline Surface_mesh_3 iso_surface(const Label_volume& v, std::vector<std::string>& notices)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  std::vector<Volume_kernel::Point_3> points;
+  std::vector<std::array<std::size_t, 3>> triangles;
+  marching_tetrahedra(v, points, triangles);
+  Surface_mesh_3 sm;
+  PMP::polygon_soup_to_polygon_mesh(points, triangles, sm);
+  const std::size_t removed = PMP::keep_largest_connected_components(sm, 1);
+  if(removed > 0)
+    notices.push_back("marching: " + std::to_string(removed) +
+                      " small iso-surface components (voxels touching by an edge or a corner) dropped");
+  sm.collect_garbage();
+  return sm;
+}
+
+/*!
+ * One round of butterfly subdivision that cannot create a self-intersection:
+ * a new vertex of an intersecting face moves toward the midpoint of its edge
+ * (linear subdivision of a surface free of self-intersections is free of
+ * them), halfway first, then fully. Returns the number of vertices moved.
+ */
+inline std::size_t butterfly_without_self_intersection(Surface_mesh_3& sm)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  using vertex_descriptor = Surface_mesh_3::Vertex_index;
+  using face_descriptor = Surface_mesh_3::Face_index;
+  sm.collect_garbage();
+  const std::size_t n_old = num_vertices(sm);
+  butterfly_subdivision(sm, CGAL::parameters::number_of_iterations(1));
+  sm.collect_garbage();
+  std::size_t moved = 0;
+  for(int round = 0; round < 8; ++round)
+  {
+    std::vector<std::pair<face_descriptor, face_descriptor>> pairs;
+    PMP::self_intersections(sm, std::back_inserter(pairs));
+    if(pairs.empty())
+      break;
+    std::vector<char> flag(num_vertices(sm), 0);
+    for(const auto& fp : pairs)
+      for(face_descriptor f : {fp.first, fp.second})
+        for(vertex_descriptor v : vertices_around_face(halfedge(f, sm), sm))
+          flag[std::size_t(v)] = 1;
+    const double blend = round < 3 ? 0.5 : 1.0;
+    for(vertex_descriptor v : vertices(sm))
+    {
+      if(std::size_t(v) < n_old || !flag[std::size_t(v)])
+        continue;
+      // a new vertex has exactly two old neighbours: the ends of its edge
+      std::vector<Surface_kernel::Point_3> ends;
+      for(vertex_descriptor w : vertices_around_target(halfedge(v, sm), sm))
+        if(std::size_t(w) < n_old)
+          ends.push_back(sm.point(w));
+      if(ends.size() != 2)
+        continue;
+      const auto mid = CGAL::midpoint(ends[0], ends[1]);
+      sm.point(v) = sm.point(v) + blend * (mid - sm.point(v));
+      ++moved;
+    }
+  }
+  return moved;
+}
+
+} // namespace internal
+
+/*!
+ * \brief The closed surface of one organ of `image`.
+ *
+ * `balloon` inflates an icosphere from the seed (paper §3.1); it is genus 0
+ * by construction, so an organ that is not is refused. `marching` is the
+ * iso-surface at 0.5 of the organ's binary mask (marching tetrahedra). Both
+ * are then refined by `butterfly_rounds` of butterfly subdivision and checked
+ * by `check_and_prepare_surface()`: the result is closed, manifold, outward
+ * oriented and free of self-intersections. Progress goes to `visitor`
+ * (stages "organ", "balloon", "butterfly", "check surface").
+ * \throws Input_error: `empty_input` (nothing selected), `invalid_parameter`
+ * (no or several selections, seed outside the organ or the image, organ not
+ * genus 0, unknown method), or the kinds of `check_and_prepare_surface()`.
+ */
+template <class Visitor>
+Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentation_options& options,
+                             Image_segmentation_report* report, Visitor& visitor)
+{
+  Image_segmentation_report local;
+  Image_segmentation_report& r = report ? *report : local;
+  r = Image_segmentation_report{};
+  if(options.method != "balloon" && options.method != "marching")
+    throw Input_error(Input_error_kind::invalid_parameter,
+                      "unknown segmentation method '" + options.method + "' (expected balloon or marching)");
+  if(options.butterfly_rounds < 0 || options.butterfly_rounds > 4)
+    throw Input_error(Input_error_kind::invalid_parameter,
+                      "butterfly rounds " + std::to_string(options.butterfly_rounds) + " is out of range [0, 4]");
+  CGAL::Real_timer total;
+  total.start();
+  CGAL::Real_timer timer;
+  timer.start();
+  visitor.on_stage_begin("organ");
+  internal::Organ organ = internal::prepare_organ(image, options, r);
+  visitor.on_stage_end("organ", timer.time());
+
+  Surface_mesh_3 sm;
+  if(options.method == "balloon")
+  {
+    timer.reset();
+    visitor.on_stage_begin("balloon");
+    Balloon_parameters prm = options.balloon;
+    prm.target_edge_length =
+      options.target_edge_length > 0 ? options.target_edge_length : internal::default_edge_length(image);
+    const internal::Label_volume& v = organ.volume;
+    internal::Field_sampler field(v, internal::smoothed_mask(v, prm.sigma));
+    const auto s = v.ijk(organ.seed);
+    const auto center = v.point(s[0], s[1], s[2]);
+    const double radius = std::max(0.5 * organ.depth, 0.25 * std::min({v.spacing[0], v.spacing[1], v.spacing[2]}));
+    r.balloon.seed[0] = center.x(), r.balloon.seed[1] = center.y(), r.balloon.seed[2] = center.z();
+    r.balloon.initial_radius = radius;
+    // the label boundary (as measured: the 0.5 level of the binary mask) for the final fit
+    std::vector<internal::Volume_kernel::Point_3> boundary;
+    if(prm.fit_rounds > 0)
+    {
+      std::vector<std::array<std::size_t, 3>> triangles;
+      internal::marching_tetrahedra(v, boundary, triangles);
+    }
+    sm = internal::inflate_balloon(field, center, radius, prm, r.balloon, visitor, boundary);
+    r.balloon.seed[0] = center.x(), r.balloon.seed[1] = center.y(), r.balloon.seed[2] = center.z();
+    r.balloon.initial_radius = radius;
+    visitor.on_stage_end("balloon", timer.time());
+    if(!r.balloon.converged && !r.balloon.cancelled)
+      r.notices.push_back("balloon: not converged after " + std::to_string(r.balloon.iterations) + " iterations");
+  }
+  else
+  {
+    timer.reset();
+    visitor.on_stage_begin("marching");
+    sm = internal::iso_surface(organ.volume, r.notices);
+    visitor.on_stage_end("marching", timer.time());
+  }
+  if(options.butterfly_rounds > 0)
+  {
+    timer.reset();
+    visitor.on_stage_begin("butterfly");
+    for(int round = 0; round < options.butterfly_rounds; ++round)
+    {
+      const std::size_t moved = internal::butterfly_without_self_intersection(sm);
+      if(moved > 0)
+        r.notices.push_back("butterfly: " + std::to_string(moved) +
+                            " new vertices pulled toward their edge midpoints to prevent a self-intersection");
+    }
+    visitor.on_stage_end("butterfly", timer.time());
+  }
+  timer.reset();
+  visitor.on_stage_begin("check surface");
+  Surface_input_report in;
+  check_and_prepare_surface(sm, Surface_input_options{}, &in, options.method + " surface");
+  for(const std::string& n : in.notices)
+    r.notices.push_back(n);
+  visitor.on_stage_end("check surface", timer.time());
+  r.seconds = total.time();
+  return sm;
+}
+
+/// `segment_image()` without a visitor.
+inline Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentation_options& options,
+                                    Image_segmentation_report* report = nullptr)
+{
+  Default_mesher_visitor visitor;
+  return segment_image(image, options, report, visitor);
+}
+
+/// Measures of a segmented surface against its organ (the Fig. 4 comparison).
+struct Segmentation_measures
+{
+  std::size_t vertices = 0, faces = 0;
+  bool closed = false, manifold = false, self_intersecting = true;
+  double min_angle = 0;               ///< smallest triangle angle, degrees
+  double mean_min_angle = 0;          ///< mean over triangles of their smallest angle
+  double below_30 = 0;                ///< fraction of triangles with an angle under 30 degrees
+  double mean_normal_angle = 0;       ///< smoothness: mean angle between normals of neighbouring faces, degrees
+  double p95_normal_angle = 0;        ///< its 95th percentile
+  double max_normal_angle = 0;
+  double volume = 0;                  ///< enclosed volume
+  double label_volume = 0;            ///< voxels of the organ x voxel volume
+  double volume_error = 0;            ///< (volume - label_volume) / label_volume
+  double hausdorff_voxels = 0;        ///< to the label boundary, in voxels (each axis divided by its spacing)
+  double seconds = 0;                 ///< segmentation time
+};
+
+/*!
+ * \brief Measures `surface` against the organ of `image` chosen by `options`.
+ *
+ * The label boundary is the marching-tetrahedra iso-surface at 0.5 of the
+ * organ's binary mask (through the midpoints of the edges between inside and
+ * outside voxel centres). The Hausdorff distance is sampled
+ * (internal/hausdorff.h) with each axis divided by its voxel spacing, with
+ * at most `hausdorff_samples` samples per side; 0 skips it (and the volume
+ * comparison) and leaves `hausdorff_voxels` and `label_volume` at 0.
+ */
+inline Segmentation_measures measure_segmentation(const Surface_mesh_3& surface, const Voxel_image_3& image,
+                                                  const Image_segmentation_options& options,
+                                                  std::size_t hausdorff_samples = 200000)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  using K = Surface_kernel;
+  Segmentation_measures m;
+  m.vertices = num_vertices(surface);
+  m.faces = num_faces(surface);
+  m.closed = CGAL::is_closed(surface);
+  m.manifold = true;
+  for(auto v : vertices(surface))
+    if(surface.is_border(v, false) || !surface.is_valid(v))
+      m.manifold = false;
+  m.manifold = m.manifold && CGAL::is_triangle_mesh(surface) && CGAL::is_valid_polygon_mesh(surface);
+  m.self_intersecting = PMP::does_self_intersect(surface);
+  const double to_deg = 180.0 / CGAL_PI;
+  m.min_angle = 180;
+  std::size_t below = 0;
+  std::vector<K::Triangle_3> soup;
+  soup.reserve(m.faces);
+  for(auto f : faces(surface))
+  {
+    const auto h = halfedge(f, surface);
+    const K::Point_3 p[3] = {surface.point(source(h, surface)), surface.point(target(h, surface)),
+                             surface.point(target(next(h, surface), surface))};
+    soup.emplace_back(p[0], p[1], p[2]);
+    double tmin = 180;
+    for(int i = 0; i < 3; ++i)
+    {
+      const K::Vector_3 a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
+      const double c = (a * b) / std::sqrt(a.squared_length() * b.squared_length());
+      tmin = std::min(tmin, std::acos(std::max(-1.0, std::min(1.0, c))) * to_deg);
+    }
+    m.min_angle = std::min(m.min_angle, tmin);
+    m.mean_min_angle += tmin;
+    below += tmin < 30;
+  }
+  m.mean_min_angle /= double(std::max<std::size_t>(m.faces, 1));
+  m.below_30 = double(below) / double(std::max<std::size_t>(m.faces, 1));
+  std::vector<double> normal_angles;
+  for(auto e : edges(surface))
+  {
+    const auto h = halfedge(e, surface);
+    if(surface.is_border(e))
+      continue;
+    const K::Vector_3 n1 = PMP::compute_face_normal(face(h, surface), surface);
+    const K::Vector_3 n2 = PMP::compute_face_normal(face(opposite(h, surface), surface), surface);
+    normal_angles.push_back(std::acos(std::max(-1.0, std::min(1.0, n1 * n2))) * to_deg);
+  }
+  if(!normal_angles.empty())
+  {
+    double sum = 0;
+    for(double a : normal_angles)
+      sum += a;
+    m.mean_normal_angle = sum / double(normal_angles.size());
+    std::sort(normal_angles.begin(), normal_angles.end());
+    m.p95_normal_angle = normal_angles[std::size_t(0.95 * double(normal_angles.size() - 1))];
+    m.max_normal_angle = normal_angles.back();
+  }
+  m.volume = m.closed ? CGAL::to_double(PMP::volume(surface)) : 0;
+  if(hausdorff_samples == 0)
+    return m;
+
+  Image_segmentation_report r;
+  Image_segmentation_options o = options;
+  o.check_topology = false;
+  internal::Organ organ = internal::prepare_organ(image, o, r);
+  m.label_volume = r.label_volume;
+  m.volume_error = (m.volume - m.label_volume) / m.label_volume;
+  std::vector<internal::Volume_kernel::Point_3> points;
+  std::vector<std::array<std::size_t, 3>> triangles;
+  internal::marching_tetrahedra(organ.volume, points, triangles);
+  std::vector<K::Triangle_3> boundary;
+  boundary.reserve(triangles.size());
+  for(const auto& t : triangles)
+    boundary.emplace_back(points[t[0]], points[t[1]], points[t[2]]);
+  internal::Hausdorff_options ho;
+  ho.max_samples = hausdorff_samples;
+  const auto scaled = [&](std::vector<K::Triangle_3>& s) {
+    for(auto& t : s)
+    {
+      K::Point_3 q[3];
+      for(int i = 0; i < 3; ++i)
+        q[i] = K::Point_3(t[i].x() / image.spacing[0], t[i].y() / image.spacing[1], t[i].z() / image.spacing[2]);
+      t = K::Triangle_3(q[0], q[1], q[2]);
+    }
+  };
+  scaled(soup);
+  scaled(boundary);
+  m.hausdorff_voxels = internal::approximate_hausdorff_distance(soup, boundary, ho).distance;
+  return m;
+}
+
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_SURFACE_FROM_IMAGE_H

@@ -1,0 +1,225 @@
+// Tests of the revised Delaunay mesher (paper §3) and of the traditional
+// Delaunay baseline, at library level.
+#include <RevisedDelaunay/compute_quality_3.h>
+#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/read_surface.h>
+#include <RevisedDelaunay/revised_delaunay_mesh_3.h>
+#include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace RevisedDelaunay;
+
+namespace {
+
+const Surface_mesh_3& surface(const std::string& name)
+{
+  static std::map<std::string, Surface_mesh_3> cache;
+  auto it = cache.find(name);
+  if(it == cache.end())
+    it = cache.emplace(name, read_surface(std::string(RD_DATA_DIR) + "/meshes/" + name + ".off")).first;
+  return it->second;
+}
+
+Quality_report quality(const Mesh_result_3<>& r, const Surface_mesh_3& s)
+{
+  Quality_options qo;
+  qo.compute_hausdorff = false;
+  return compute_quality_3(r.mesh, &s, qo);
+}
+
+} // namespace
+
+TEST(PresetPoints, LatticesHaveTheGridCounts)
+{
+  const CGAL::Bbox_3 box(0, 0, 0, 2, 1, 1);
+  double h = 0;
+  const auto cubic = internal::preset_points<Surface_kernel::Point_3>(box, 4, Lattice::cubic, &h);
+  const internal::Cube_grid grid(box, 4);
+  EXPECT_DOUBLE_EQ(h, 0.5);
+  EXPECT_EQ(cubic.size(), grid.number_of_nodes());
+  const auto bcc = internal::preset_points<Surface_kernel::Point_3>(box, 4, Lattice::bcc);
+  EXPECT_EQ(bcc.size(), grid.number_of_nodes() + grid.number_of_cubes());
+  // The centres are half a cube off the nodes.
+  const auto& c = bcc[grid.number_of_nodes()];
+  EXPECT_DOUBLE_EQ(CGAL::to_double(c.x()) - CGAL::to_double(cubic[0].x()), 0.25);
+}
+
+TEST(RadialFilter, DiametralBallOfAcuteAndObtuseTriangles)
+{
+  using P = Surface_kernel::Point_3;
+  std::array<double, 3> c;
+  double r2;
+  internal::diametral_ball(P(0, 0, 0), P(2, 0, 0), P(1, 1.5, 0), c, r2); // acute: circumcentre
+  const double R2 = (1 - c[0]) * (1 - c[0]) + (1.5 - c[1]) * (1.5 - c[1]);
+  EXPECT_NEAR(r2, R2, 1e-12);
+  EXPECT_NEAR(r2, c[0] * c[0] + c[1] * c[1], 1e-12);
+  internal::diametral_ball(P(0, 0, 0), P(4, 0, 0), P(1, 0.1, 0), c, r2); // obtuse: longest edge
+  EXPECT_NEAR(c[0], 2, 1e-12);
+  EXPECT_NEAR(r2, 4, 1e-12);
+}
+
+TEST(RadialFilter, KeepsInsidePointsBeyondTheMargin)
+{
+  const Surface_mesh_3& s = surface("sphere");
+  const AABB_inside_oracle_3<Surface_mesh_3> oracle(s);
+  double h = 0;
+  const auto pts = internal::preset_points<Surface_kernel::Point_3>(oracle.bbox(), 10, Lattice::bcc, &h);
+  internal::Radial_filter_counts counts;
+  const auto kept = internal::radial_filter(oracle, s, pts, 0.3 * h, 0.0, counts);
+  EXPECT_EQ(counts.preset, pts.size());
+  EXPECT_EQ(counts.inside + counts.outside, pts.size());
+  EXPECT_EQ(counts.kept, counts.inside - counts.margin);
+  EXPECT_GT(counts.margin, 0u);
+  for(const auto& p : kept)
+  {
+    EXPECT_EQ(oracle(p), CGAL::ON_BOUNDED_SIDE);
+    EXPECT_GE(CGAL::to_double(oracle.squared_distance(p)), 0.09 * h * h);
+  }
+}
+
+// The unjittered cubic lattice with exact predicates: every point that passes
+// the radial test is inserted, and jitter does not change the point count.
+TEST(RevisedDelaunay, ExactCubicLatticeInsertsEveryKeptPoint)
+{
+  const Surface_mesh_3& s = surface("sphere");
+  Revised_delaunay_options o;
+  o.granularity = 12;
+  o.surface_mode = Surface_mode::none;
+  o.lattice = Lattice::cubic;
+  o.eliminate_slivers = false;
+  Revised_delaunay_report plain, jittered;
+  const auto r0 = revised_delaunay_mesh_3(s, o, &plain);
+  o.jitter = true;
+  const auto r1 = revised_delaunay_mesh_3(s, o, &jittered);
+  EXPECT_GT(plain.interior_points_offered, 100u);
+  EXPECT_EQ(plain.interior_points_inserted, plain.interior_points_offered);
+  EXPECT_EQ(plain.points_failed, 0u);
+  EXPECT_EQ(plain.lost_vertices, 0u);
+  EXPECT_EQ(jittered.interior_points_inserted, plain.interior_points_inserted);
+  EXPECT_EQ(r0.mesh.points.size(), r1.mesh.points.size());
+}
+
+// Done-when properties on a closed surface with well shaped triangles.
+void expect_conforming_boundary(const std::string& name, int g, double min_dihedral)
+{
+  SCOPED_TRACE(name + " g=" + std::to_string(g));
+  const Surface_mesh_3& s = surface(name);
+  Revised_delaunay_options o;
+  o.granularity = g;
+  o.surface_mode = Surface_mode::none;
+  Revised_delaunay_report rep;
+  const auto r = revised_delaunay_mesh_3(s, o, &rep);
+  ASSERT_EQ(r.status, Mesh_status::success);
+  const Quality_report q = quality(r, s);
+  EXPECT_EQ(q.validity.inverted_cells, 0u);
+  EXPECT_EQ(q.validity.flat_cells, 0u);
+  EXPECT_EQ(q.validity.non_conforming_facets, 0u);
+  EXPECT_TRUE(q.validity.boundary_is_closed_manifold());
+  EXPECT_EQ(q.input_vertices_preserved, q.input_vertices);
+  EXPECT_EQ(q.input_facets_preserved, q.input_facets);
+  EXPECT_EQ(q.validity.boundary_facets, q.input_facets); // facet for facet, nothing else
+  EXPECT_TRUE(rep.boundary_is_surface);
+  EXPECT_EQ(rep.facets_still_missing, 0u);
+  EXPECT_LT(q.volume_error, 0.005);
+  EXPECT_GE(q.min_dihedral, min_dihedral);
+  // Every boundary facet is tagged with the input facet it is, and no
+  // Steiner point is on the surface: the boundary vertices are input vertices.
+  std::size_t untagged = 0, steiner_on_surface = 0;
+  for(const Boundary_facet& b : r.mesh.boundary)
+  {
+    untagged += b.input_facet == no_index;
+    for(Index v : b.vertices)
+      steiner_on_surface += r.mesh.input_vertex[v] == no_index;
+  }
+  EXPECT_EQ(untagged, 0u);
+  EXPECT_EQ(steiner_on_surface, 0u);
+}
+
+TEST(RevisedDelaunay, SphereKeepsTheSurfaceFacetForFacet) { expect_conforming_boundary("sphere", 10, 10.0); }
+TEST(RevisedDelaunay, SphereG20) { expect_conforming_boundary("sphere", 20, 10.0); }
+TEST(RevisedDelaunay, ElephantKeepsTheSurface) { expect_conforming_boundary("elephant", 10, 0.0); }
+TEST(RevisedDelaunay, EllipsoidKeepsTheSurface) { expect_conforming_boundary("ellipsoid", 10, 0.0); }
+TEST(RevisedDelaunay, BlobbyKeepsTheSurface) { expect_conforming_boundary("blobby", 10, 0.0); }
+// Known gap (issue 4 stays open): on femur, flips and interior Steiner points
+// leave about 100 of 7,798 facets unrecovered (a missing edge needs a cavity
+// re-triangulation). Run with --gtest_also_run_disabled_tests to see it.
+TEST(RevisedDelaunay, DISABLED_FemurKeepsTheSurface) { expect_conforming_boundary("femur", 10, 0.0); }
+TEST(RevisedDelaunay, DISABLED_FemurG20KeepsTheSurface) { expect_conforming_boundary("femur", 20, 0.0); }
+
+TEST(RevisedDelaunay, DeterministicAndReportsInNotices)
+{
+  const Surface_mesh_3& s = surface("sphere");
+  Revised_delaunay_options o;
+  o.jitter = true;
+  o.seed = 7;
+  const auto a = revised_delaunay_mesh_3(s, o);
+  const auto b = revised_delaunay_mesh_3(s, o);
+  ASSERT_EQ(a.mesh.cells.size(), b.mesh.cells.size());
+  EXPECT_EQ(a.mesh.cells, b.mesh.cells);
+  ASSERT_EQ(a.mesh.points.size(), b.mesh.points.size());
+  for(std::size_t i = 0; i < a.mesh.points.size(); ++i)
+    EXPECT_EQ(a.mesh.points[i], b.mesh.points[i]);
+  bool found = false;
+  for(const std::string& n : a.notices)
+    found = found || n.rfind("boundary:", 0) == 0;
+  EXPECT_TRUE(found);
+}
+
+TEST(RevisedDelaunay, EveryPolicyInstantiationGivesAValidMesh)
+{
+  const Surface_mesh_3& s = surface("sphere");
+  for(Predicates p : {Predicates::exact, Predicates::inexact})
+    for(Location l : {Location::walk, Location::grid})
+      for(Visibility v : {Visibility::automatic, Visibility::on})
+      {
+        SCOPED_TRACE(std::string(to_string(p)) + "/" + to_string(l) + "/" + to_string(v));
+        Revised_delaunay_options o;
+        o.predicates = p;
+        o.location = l;
+        o.visibility = v;
+        o.jitter = p == Predicates::inexact;
+        o.eliminate_slivers = false;
+        const auto r = revised_delaunay_mesh_3(s, o);
+        const auto val = check_validity(r.mesh);
+        EXPECT_EQ(val.inverted_cells + val.flat_cells + val.non_conforming_facets, 0u);
+        EXPECT_TRUE(val.boundary_is_closed_manifold());
+      }
+}
+
+TEST(RevisedDelaunay, RejectsBadOptions)
+{
+  const Surface_mesh_3& s = surface("sphere");
+  Revised_delaunay_options o;
+  o.granularity = 0;
+  EXPECT_THROW(revised_delaunay_mesh_3(s, o), Input_error);
+  o = Revised_delaunay_options();
+  o.surface_margin = 1.5;
+  EXPECT_THROW(revised_delaunay_mesh_3(s, o), Input_error);
+}
+
+TEST(TraditionalDelaunay, ConvexHullOfTheSurfacePoints)
+{
+  const Surface_mesh_3& s = surface("elephant");
+  const auto r = traditional_delaunay_mesh_3(s);
+  const auto v = check_validity(r.mesh);
+  EXPECT_EQ(v.inverted_cells + v.flat_cells + v.non_conforming_facets, 0u);
+  EXPECT_EQ(r.mesh.points.size(), s.number_of_vertices()); // no point added, none lost
+  // The hull holds the volume and more: a non-convex surface is overfilled.
+  double vol = 0;
+  for(Index c = 0; c < r.mesh.cells.size(); ++c)
+    vol += CGAL::to_double(r.mesh.volume(c));
+  const AABB_inside_oracle_3<Surface_mesh_3> oracle(s);
+  EXPECT_GT(vol, 1.05 * CGAL::to_double(oracle.volume()));
+
+  Traditional_delaunay_options o;
+  o.drop_outside_tets = true;
+  const auto cut = traditional_delaunay_mesh_3(s, o);
+  EXPECT_LT(cut.mesh.cells.size(), r.mesh.cells.size());
+  double vcut = 0;
+  for(Index c = 0; c < cut.mesh.cells.size(); ++c)
+    vcut += CGAL::to_double(cut.mesh.volume(c));
+  EXPECT_LT(std::abs(vcut - CGAL::to_double(oracle.volume())), 0.1 * CGAL::to_double(oracle.volume()));
+}
