@@ -284,6 +284,7 @@ int main(int argc, char** argv)
         (o.algorithm == "all") ? std::vector<std::string>{"space", "traditional", "revised"}
                                : std::vector<std::string>{o.algorithm};
     Quality_columns columns;
+    std::vector<std::string> invalid;
     for(const std::string& algorithm : algorithms)
     {
       visitor.prefix = (algorithms.size() > 1) ? algorithm + ": " : "";
@@ -295,18 +296,19 @@ int main(int argc, char** argv)
       Quality_report q = compute_quality_3(result.mesh, &surface);
       q.stage_times = result.stage_times;
       if(!q.validity.is_valid())
-        throw std::runtime_error(algorithm + " mesher produced an invalid mesh (" +
-                                 std::to_string(q.validity.inverted_cells) + " inverted, " +
-                                 std::to_string(q.validity.flat_cells) + " flat, " +
-                                 std::to_string(q.validity.non_conforming_facets) + " non-conforming facets, " +
-                                 (q.validity.boundary_is_closed_manifold() ? "closed" : "non-manifold") +
-                                 " boundary)");
-      if(!o.output.empty())
+      {
+        invalid.push_back(algorithm + " mesher produced an invalid mesh (" +
+                          std::to_string(q.validity.inverted_cells) + " inverted, " +
+                          std::to_string(q.validity.flat_cells) + " flat, " +
+                          std::to_string(q.validity.non_conforming_facets) + " non-conforming facets, " +
+                          (q.validity.boundary_is_closed_manifold() ? "closed" : "non-manifold") + " boundary)");
+      }
+      else if(!o.output.empty())
         write_mesh(o.output, result.mesh);
       columns.emplace_back(algorithm, std::move(q));
     }
     // Written once the meshing succeeded, like the mesh itself.
-    if(!o.save_surface.empty())
+    if(!o.save_surface.empty() && !(algorithms.size() == 1 && !invalid.empty()))
       internal::write_file_atomically(o.save_surface, [&](std::ostream& os) {
         if(!CGAL::IO::write_OFF(os, surface, CGAL::parameters::stream_precision(17)))
           throw Output_error("cannot write the surface to '" + o.save_surface + "'");
@@ -315,7 +317,11 @@ int main(int argc, char** argv)
       cli::print_quality_json(std::cout, columns);
     else
       cli::print_quality_table(std::cout, columns);
-    return 0;
+    // A single run fails on an invalid mesh (and writes nothing); the side by
+    // side table of --algorithm all is there to show such a mesh.
+    for(const std::string& why : invalid)
+      std::cerr << "rd_mesh: " << (algorithms.size() == 1 ? "error: " : "note: ") << why << "\n";
+    return (algorithms.size() == 1 && !invalid.empty()) ? 1 : 0;
   }
   catch(const std::exception& e)
   {
