@@ -317,8 +317,8 @@ TEST(ImageSegmentation, GrayLevelThresholdAndWindow)
 // The acceptance criteria of issue 6 on CGAL's liver.inr.gz (label 255).
 // DISABLED, known to fail: the Hausdorff distance is 4.6 voxels (1.5 asked;
 // the farthest label points are a one-voxel-thick rim of the liver's lowest
-// slice, which the smoothed field does not reach), and the test takes about
-// 4 minutes on a loaded 2-core machine. Run it with
+// slice, which the smoothed field does not reach; every other check passes),
+// and the test takes 190 s (95 s CPU) on a loaded 2-core machine. Run it with
 // --gtest_also_run_disabled_tests --gtest_filter='*Liver*'.
 TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
 {
