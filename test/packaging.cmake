@@ -8,7 +8,15 @@ file(GLOB_RECURSE rd_public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_
      ${PROJECT_SOURCE_DIR}/include/RevisedDelaunay/*.h)
 get_target_property(rd_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 foreach(h ${rd_public_headers})
+  set(rd_extra_inc "")
+  if(h MATCHES "read_nifti.h$")
+    # The optional NIfTI reader needs niftiio's headers (RevisedDelaunay::NIfTI).
+    if(NOT TARGET RevisedDelaunay::NIfTI)
+      continue()
+    endif()
+    set(rd_extra_inc -I${RD_NIFTI_INCLUDE_DIR})
+  endif()
   add_test(NAME packaging.header_alone.${h}
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -Wall -Wextra -Werror -DCGAL_EIGEN3_ENABLED
-            -I${PROJECT_SOURCE_DIR}/include -I${rd_eigen_inc} -x c++ ${PROJECT_SOURCE_DIR}/include/${h})
+            -I${PROJECT_SOURCE_DIR}/include -I${rd_eigen_inc} ${rd_extra_inc} -x c++ ${PROJECT_SOURCE_DIR}/include/${h})
 endforeach()
