@@ -13,6 +13,7 @@
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/optimize_surface_3.h>
+#include <RevisedDelaunay/internal/run_stage.h>
 #include <RevisedDelaunay/internal/boundary_recovery.h>
 #include <RevisedDelaunay/internal/preset_points.h>
 #include <RevisedDelaunay/internal/quality_measures.h>
@@ -250,16 +251,7 @@ private:
   template <class F>
   bool stage(Mesh_result_3<GT>& result, const char* name, F f)
   {
-    if(m_visitor.should_stop())
-      return false;
-    m_visitor.on_stage_begin(name);
-    CGAL::Real_timer timer;
-    timer.start();
-    const bool ok = f();
-    timer.stop();
-    m_visitor.on_stage_end(name, timer.time());
-    result.stage_times.push_back({name, timer.time()});
-    return ok;
+    return run_stage(m_visitor, result, name, f);
   }
 
   // §3.2

@@ -8,6 +8,7 @@
 #include <RevisedDelaunay/Mesh_result_3.h>
 #include <RevisedDelaunay/Mesher_visitor.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
+#include <RevisedDelaunay/internal/run_stage.h>
 #include <RevisedDelaunay/internal/boundary_manifold.h>
 #include <RevisedDelaunay/internal/cube_split.h>
 
@@ -156,16 +157,7 @@ private:
   template <class F>
   bool stage(Mesh_result_3<GT>& result, const char* name, F f)
   {
-    if(m_visitor.should_stop())
-      return false;
-    m_visitor.on_stage_begin(name);
-    CGAL::Real_timer timer;
-    timer.start();
-    const bool ok = f();
-    timer.stop();
-    m_visitor.on_stage_end(name, timer.time());
-    result.stage_times.push_back({name, timer.time()});
-    return ok;
+    return run_stage(m_visitor, result, name, f);
   }
 
   Point_3 node_point(std::size_t v) const
