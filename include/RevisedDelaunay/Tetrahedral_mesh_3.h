@@ -27,6 +27,18 @@ constexpr Index no_index = std::numeric_limits<Index>::max();
  */
 constexpr int outward_facet[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
+/// Hash of a (sorted) vertex triple, the key that matches facets.
+struct Vertex_triple_hash
+{
+  std::size_t operator()(const std::array<Index, 3>& k) const
+  {
+    std::uint64_t h = k[0];
+    h = h * 0x9E3779B97F4A7C15ull ^ k[1];
+    h = h * 0x9E3779B97F4A7C15ull ^ k[2];
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
 /*!
  * A boundary facet of a tetrahedral mesh: three vertices oriented outward,
  * the cell and local facet it belongs to, and the input facet it came from
@@ -155,16 +167,7 @@ public:
 
 private:
   using Key = std::array<Index, 3>;
-  struct Key_hash
-  {
-    std::size_t operator()(const Key& k) const
-    {
-      std::uint64_t h = k[0];
-      h = h * 0x9E3779B97F4A7C15ull ^ k[1];
-      h = h * 0x9E3779B97F4A7C15ull ^ k[2];
-      return static_cast<std::size_t>(h ^ (h >> 29));
-    }
-  };
+  using Key_hash = Vertex_triple_hash;
   static Key sorted(Key k)
   {
     std::sort(k.begin(), k.end());

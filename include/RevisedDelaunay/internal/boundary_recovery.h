@@ -32,16 +32,7 @@ inline Triple sorted_triple(Index a, Index b, Index c)
   return t;
 }
 
-struct Triple_hash
-{
-  std::size_t operator()(const Triple& k) const
-  {
-    std::uint64_t h = k[0];
-    h = h * 0x9E3779B97F4A7C15ull ^ k[1];
-    h = h * 0x9E3779B97F4A7C15ull ^ k[2];
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
+using Triple_hash = Vertex_triple_hash; // Tetrahedral_mesh_3.h
 
 /*!
  * A tetrahedralization under repair: cells (positively oriented) with their
