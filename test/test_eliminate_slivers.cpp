@@ -2,6 +2,7 @@
 // Space-Disassembling and Delaunay meshes: validity, the boundary kept facet
 // for facet and vertex for vertex, the volume, fewer tets under 5°,
 // determinism, protection and cancellation.
+#include <algorithm>
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/eliminate_slivers_3.h>
@@ -127,8 +128,10 @@ Sliver_elimination_report check_elimination(Mesh& m, const Sliver_options& o = {
   EXPECT_TRUE(v.is_valid()) << "inverted " << v.inverted_cells << " flat " << v.flat_cells << " stale "
                             << v.stale_adjacency << " nonconforming " << v.non_conforming_facets;
   EXPECT_EQ(boundary_set(m), bset); // same oriented triples, same tags
-  EXPECT_EQ(m.points.size(), before.points.size());
-  for(Index p = 0; p < m.points.size(); ++p)
+  // Steiner points are only appended, one per reported insertion, and never
+  // on the boundary (its triples are unchanged, above).
+  EXPECT_EQ(m.points.size(), before.points.size() + r.steiner_points);
+  for(Index p = 0; p < before.points.size(); ++p)
   {
     if(on_boundary[p])
     {
@@ -136,7 +139,13 @@ Sliver_elimination_report check_elimination(Mesh& m, const Sliver_options& o = {
     }
   }
   EXPECT_NEAR(total_volume(m), volume, 1e-12 * std::abs(volume));
-  EXPECT_EQ(m.input_vertex, before.input_vertex);
+  EXPECT_EQ(m.input_vertex.size(), m.points.size());
+  if(m.input_vertex.size() == m.points.size() && m.points.size() >= before.points.size())
+  {
+    EXPECT_TRUE(std::equal(before.input_vertex.begin(), before.input_vertex.end(), m.input_vertex.begin()));
+    for(std::size_t p = before.points.size(); p < m.points.size(); ++p)
+      EXPECT_EQ(m.input_vertex[p], no_index);
+  }
 
   // The report agrees with a direct count.
   EXPECT_EQ(r.below_5_before, count_below(before, 5));

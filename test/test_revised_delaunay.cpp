@@ -103,7 +103,8 @@ TEST(RevisedDelaunay, ExactCubicLatticeInsertsEveryKeptPoint)
 }
 
 // Done-when properties on a closed surface with well shaped triangles.
-void expect_conforming_boundary(const std::string& name, int g, double min_dihedral)
+void expect_conforming_boundary(const std::string& name, int g, double min_dihedral,
+                                std::size_t max_below_5 = std::size_t(-1))
 {
   SCOPED_TRACE(name + " g=" + std::to_string(g));
   const Surface_mesh_3& s = surface(name);
@@ -125,6 +126,7 @@ void expect_conforming_boundary(const std::string& name, int g, double min_dihed
   EXPECT_EQ(rep.facets_still_missing, 0u);
   EXPECT_LT(q.volume_error, 0.005);
   EXPECT_GE(q.min_dihedral, min_dihedral);
+  EXPECT_LE(q.slivers_min_dihedral_below_5, max_below_5);
   // Every boundary facet is tagged with the input facet it is, and no
   // Steiner point is on the surface: the boundary vertices are input vertices.
   std::size_t untagged = 0, steiner_on_surface = 0;
@@ -140,14 +142,17 @@ void expect_conforming_boundary(const std::string& name, int g, double min_dihed
 
 TEST(RevisedDelaunay, SphereKeepsTheSurfaceFacetForFacet) { expect_conforming_boundary("sphere", 10, 10.0); }
 TEST(RevisedDelaunay, SphereG20) { expect_conforming_boundary("sphere", 20, 10.0); }
-TEST(RevisedDelaunay, ElephantKeepsTheSurface) { expect_conforming_boundary("elephant", 10, 0.0); }
-TEST(RevisedDelaunay, EllipsoidKeepsTheSurface) { expect_conforming_boundary("ellipsoid", 10, 0.0); }
-TEST(RevisedDelaunay, BlobbyKeepsTheSurface) { expect_conforming_boundary("blobby", 10, 0.0); }
-// Known gap (issue 4 stays open): on femur, flips and interior Steiner points
-// leave about 100 of 7,798 facets unrecovered (a missing edge needs a cavity
-// re-triangulation). Run with --gtest_also_run_disabled_tests to see it.
-TEST(RevisedDelaunay, DISABLED_FemurKeepsTheSurface) { expect_conforming_boundary("femur", 10, 0.0); }
-TEST(RevisedDelaunay, DISABLED_FemurG20KeepsTheSurface) { expect_conforming_boundary("femur", 20, 0.0); }
+// Elephant's triangles are well shaped (all angles over 30°): min dihedral >= 10°.
+TEST(RevisedDelaunay, ElephantKeepsTheSurface) { expect_conforming_boundary("elephant", 10, 10.0, 0); }
+TEST(RevisedDelaunay, ElephantG20) { expect_conforming_boundary("elephant", 20, 10.0, 0); }
+TEST(RevisedDelaunay, EllipsoidKeepsTheSurface) { expect_conforming_boundary("ellipsoid", 10, 0.0, 0); }
+TEST(RevisedDelaunay, BlobbyKeepsTheSurface) { expect_conforming_boundary("blobby", 10, 0.0, 0); }
+// Femur's thin parts leave about 1,000 facets out of the Delaunay
+// tetrahedralization of its points; flips and the patch cavities
+// (cones from a vertex or a kernel point) must recover all of them. Tets
+// under 5°: at most 8, 10x fewer than Gmsh's 85 and tetgen -pY's 1,455.
+TEST(RevisedDelaunay, FemurKeepsTheSurface) { expect_conforming_boundary("femur", 10, 0.0, 8); }
+TEST(RevisedDelaunay, FemurG20KeepsTheSurface) { expect_conforming_boundary("femur", 20, 0.0, 8); }
 
 TEST(RevisedDelaunay, DeterministicAndReportsInNotices)
 {

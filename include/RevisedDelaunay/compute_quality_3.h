@@ -190,6 +190,7 @@ inline double enclosed_volume(const Surface_mesh_3& s, const Coords& origin)
  *        boundary is recomputed from `cells`; staleness is reported in
  *        `validity.stale_adjacency`).
  * \param input the surface the mesh was built from, or nullptr.
+ * \param options the sliver threshold and the Hausdorff sampling (`Quality_options`).
  *
  * Preservation does not rely on tags: an input vertex is preserved when a
  * mesh vertex used by a cell is tagged with it (`input_vertex`) or sits at

@@ -41,8 +41,8 @@ Scalar checked_index(Index i, const char* what)
 } // namespace internal
 
 /*!
- * \brief Copies `mesh` into `V` (#V x 3 coordinates, converted with
- * `CGAL::to_double`) and `T` (#T x 4 vertex indices, 0-based, each row
+ * \brief Copies `mesh` into `V` (\#V x 3 coordinates, converted with
+ * `CGAL::to_double`) and `T` (\#T x 4 vertex indices, 0-based, each row
  * positively oriented), the libigl convention. Outputs are resized.
  *
  * Throws `std::overflow_error` if an index does not fit `T`'s scalar type.
@@ -70,7 +70,7 @@ void to_eigen(const Tetrahedral_mesh_3<GT>& mesh,
 }
 
 /*!
- * \brief As above, plus `F` (#F x 3): the boundary facets, oriented outward,
+ * \brief As above, plus `F` (\#F x 3): the boundary facets, oriented outward,
  * in the order of `mesh.boundary`.
  */
 template <class GT, class DerivedV, class DerivedT, class DerivedF>
@@ -89,7 +89,7 @@ void to_eigen(const Tetrahedral_mesh_3<GT>& mesh,
 }
 
 /*!
- * \brief Builds `mesh` from `V` (#V x 3) and `T` (#T x 4, 0-based indices).
+ * \brief Builds `mesh` from `V` (\#V x 3) and `T` (\#T x 4, 0-based indices).
  *
  * A negatively oriented row is stored with its first two vertices swapped, so
  * that every cell is positively oriented as the container requires (exact

@@ -50,6 +50,9 @@ struct Sliver_options
   bool smoothing = true;
   /// Seeded random moves of decreasing size.
   bool perturbation = true;
+  /// Interior Steiner points for the slivers that flips and moves cannot fix
+  /// (their vertices on the boundary); never on the boundary itself.
+  bool steiner_points = true;
   unsigned seed = 0;
 };
 
@@ -65,6 +68,7 @@ struct Sliver_elimination_report
   std::size_t below_5_after = 0, below_10_after = 0;
   std::size_t marked_before = 0, marked_after = 0;
   std::size_t flips_23 = 0, flips_32 = 0, flips_44 = 0, vertex_moves = 0, passes = 0;
+  std::size_t steiner_points = 0; ///< interior points inserted
   double seconds = 0;
   Mesh_status status = Mesh_status::success;
 };
@@ -125,7 +129,8 @@ private:
 
   bool movable(const Sliver_workspace_3<GT>& ws, Index v) const
   {
-    return !ws.on_boundary(v) && (m_protected == nullptr || !(*m_protected)[v]);
+    // Steiner points (past the protected flags) are free.
+    return !ws.on_boundary(v) && (m_protected == nullptr || v >= m_protected->size() || !(*m_protected)[v]);
   }
 
   // The report's counts, with `tet_measures` as `compute_quality_3` uses it.
@@ -286,6 +291,203 @@ private:
     return moved;
   }
 
+  /*!
+   * A sliver that flips and moves cannot fix (its vertices fixed, on the
+   * boundary mostly) is cut out by an interior Steiner point: its
+   * circumcentre, or a point off one of its boundary faces, inserted
+   * Bowyer-Watson style (the cavity stops at the boundary). Kept only when
+   * every new cell is positive (exact) and the worst angle of the cavity rises.
+   */
+  bool try_insert(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r)
+  {
+    using Point_3 = typename GT::Point_3;
+    const auto& mesh = ws.mesh();
+    const auto t = mesh.cells[c];
+    std::array<qm::Vec3, 4> p;
+    for(int k = 0; k < 4; ++k)
+      p[k] = qm::to_vec3(mesh.points[t[k]]);
+    std::vector<qm::Vec3> candidates;
+    {
+      const Point_3 cc = CGAL::circumcenter(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+      candidates.push_back(qm::to_vec3(cc));
+    }
+    // The centroid and the edge midpoints (a boundary edge's midpoint fails
+    // the cone test below: it is never inserted).
+    {
+      qm::Vec3 g;
+      for(int k = 0; k < 3; ++k)
+        g[k] = (p[0][k] + p[1][k] + p[2][k] + p[3][k]) / 4;
+      candidates.push_back(g);
+      for(int i = 0; i < 4; ++i)
+        for(int j = i + 1; j < 4; ++j)
+        {
+          qm::Vec3 m;
+          for(int k = 0; k < 3; ++k)
+            m[k] = (p[i][k] + p[j][k]) / 2;
+          candidates.push_back(m);
+        }
+    }
+    for(int i = 0; i < 4; ++i)
+    {
+      if(mesh.neighbors[c][i] != no_index)
+        continue;
+      // Off the boundary face, inward, by about its size: a well shaped tet on it.
+      const qm::Vec3 &a = p[outward_facet[i][0]], &b = p[outward_facet[i][1]], &d = p[outward_facet[i][2]];
+      const qm::Vec3 n = qm::cross(qm::sub(b, a), qm::sub(d, a));
+      const double len = qm::norm(n);
+      if(!(len > 0))
+        continue;
+      const double size = (qm::norm(qm::sub(b, a)) + qm::norm(qm::sub(d, b)) + qm::norm(qm::sub(a, d))) / 3;
+      for(double f : {1.2, 0.8, 0.5, 0.3, 0.15})
+      {
+        qm::Vec3 x;
+        for(int k = 0; k < 3; ++k)
+          x[k] = (a[k] + b[k] + d[k]) / 3 - n[k] * (f * size / len);
+        candidates.push_back(x);
+      }
+    }
+    double old_min = ws.min_dihedral(c);
+    double best = -1;
+    std::vector<Index> best_cavity;
+    qm::Vec3 best_point{};
+    std::vector<Index> cavity;
+    for(const qm::Vec3& x : candidates)
+    {
+      const Point_3 s(x[0], x[1], x[2]);
+      double worst_old = 10, worst_new = 10;
+      if(!insertion_cavity(ws, c, s, cavity, worst_old, worst_new))
+        continue;
+      if(worst_new > worst_old + m_move.min_gain && worst_new > best)
+      {
+        best = worst_new;
+        best_cavity = cavity;
+        best_point = x;
+        old_min = worst_old;
+      }
+    }
+    if(best < 0)
+      return false;
+    (void)old_min;
+    const Index v = ws.add_vertex(Point_3(best_point[0], best_point[1], best_point[2]));
+    m_move_tries.push_back(0);
+    m_new_cells.clear();
+    for(Index o : best_cavity)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index n = mesh.neighbors[o][i];
+        if(n != no_index && std::find(best_cavity.begin(), best_cavity.end(), n) != best_cavity.end())
+          continue;
+        const auto& u = mesh.cells[o];
+        m_new_cells.push_back({u[outward_facet[i][1]], u[outward_facet[i][0]], u[outward_facet[i][2]], v});
+      }
+    ws.replace(best_cavity.data(), int(best_cavity.size()), m_new_cells.data(), int(m_new_cells.size()), m_slots);
+    ++r.steiner_points;
+    touch_after_flip(q, ws);
+    return true;
+  }
+
+  /*!
+   * The Bowyer-Watson cavity of `s` from the cell holding it (found near
+   * `c`), within the boundary; false if `s` is not near, the cone is not
+   * positive, or a vertex would be left inside.
+   */
+  bool insertion_cavity(const Sliver_workspace_3<GT>& ws, Index c, const typename GT::Point_3& s,
+                        std::vector<Index>& cavity, double& worst_old, double& worst_new) const
+  {
+    const auto& mesh = ws.mesh();
+    auto P = [&](Index v) -> const typename GT::Point_3& { return mesh.points[v]; };
+    auto contains = [&](Index k) {
+      const auto& t = mesh.cells[k];
+      for(int i = 0; i < 4; ++i)
+      {
+        std::array<typename GT::Point_3, 4> pts{P(t[0]), P(t[1]), P(t[2]), P(t[3])};
+        pts[i] = s;
+        if(CGAL::orientation(pts[0], pts[1], pts[2], pts[3]) != CGAL::POSITIVE)
+          return false;
+      }
+      return true;
+    };
+    // The cell holding s, among the cells within a few facets of c.
+    std::vector<Index> near{c};
+    Index start = no_index;
+    ws.new_visit();
+    ws.first_visit(c);
+    for(std::size_t k = 0; k < near.size() && k < 256 && start == no_index; ++k)
+    {
+      if(contains(near[k]))
+        start = near[k];
+      for(Index n : mesh.neighbors[near[k]])
+        if(n != no_index && ws.first_visit(n))
+          near.push_back(n);
+    }
+    if(start == no_index)
+      return false;
+    cavity.assign(1, start);
+    ws.new_visit();
+    ws.first_visit(start);
+    for(std::size_t k = 0; k < cavity.size(); ++k)
+    {
+      if(cavity.size() > 64)
+        return false;
+      for(Index n : mesh.neighbors[cavity[k]])
+      {
+        if(n == no_index || !ws.first_visit(n))
+          continue;
+        const auto& t = mesh.cells[n];
+        if(CGAL::side_of_bounded_sphere(P(t[0]), P(t[1]), P(t[2]), P(t[3]), s) == CGAL::ON_BOUNDED_SIDE)
+          cavity.push_back(n);
+      }
+    }
+    // Cells across faces that s does not see join too (the cavity must be
+    // star-shaped from s); a boundary face it does not see ends the try.
+    for(bool grown = true; grown;)
+    {
+      grown = false;
+      for(std::size_t k = 0; k < cavity.size() && !grown; ++k)
+      {
+        const Index o = cavity[k];
+        for(int i = 0; i < 4 && !grown; ++i)
+        {
+          const Index n = mesh.neighbors[o][i];
+          if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
+            continue;
+          const auto& u = mesh.cells[o];
+          if(CGAL::orientation(P(u[outward_facet[i][1]]), P(u[outward_facet[i][0]]), P(u[outward_facet[i][2]]), s) ==
+             CGAL::POSITIVE)
+            continue;
+          if(n == no_index || cavity.size() >= 64)
+            return false;
+          cavity.push_back(n);
+          grown = true;
+        }
+      }
+    }
+    worst_old = 10;
+    for(Index k : cavity)
+      worst_old = std::min(worst_old, ws.min_dihedral(k));
+    worst_new = 10;
+    std::vector<Index> on_faces, all;
+    for(Index o : cavity)
+      for(int i = 0; i < 4; ++i)
+      {
+        all.push_back(mesh.cells[o][i]);
+        const Index n = mesh.neighbors[o][i];
+        if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
+          continue;
+        const auto& u = mesh.cells[o];
+        const Index a = u[outward_facet[i][1]], b = u[outward_facet[i][0]], d = u[outward_facet[i][2]];
+        if(CGAL::orientation(P(a), P(b), P(d), s) != CGAL::POSITIVE)
+          return false;
+        on_faces.insert(on_faces.end(), {a, b, d});
+        worst_new = std::min(worst_new, tet_quality(P(a), P(b), P(d), s).min_dihedral);
+      }
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    std::sort(on_faces.begin(), on_faces.end());
+    on_faces.erase(std::unique(on_faces.begin(), on_faces.end()), on_faces.end());
+    return all.size() == on_faces.size();
+  }
+
   // One pass: the marked cells not yet tried since their neighbourhood last
   // changed, worst first; cells touched on the way are queued at once.
   std::size_t run_pass(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r, bool& cancelled)
@@ -329,6 +531,11 @@ private:
         ++changes;
         continue;
       }
+      if(m_options.steiner_points && !limited && ws.min_dihedral(c) < m_min_dihedral && try_insert(ws, c, q, r))
+      {
+        ++changes;
+        continue;
+      }
       if(!limited) // nothing to do until a neighbour changes
         m_dirty[c] = 0;
     }
@@ -343,6 +550,7 @@ private:
   double m_min_dihedral;
   Vertex_move_options m_move;
   std::vector<Index> m_scratch_cells, m_scratch_ring, m_slots, m_star, m_touched;
+  std::vector<std::array<Index, 4>> m_new_cells;
   std::vector<char> m_dirty; // per cell slot: worth trying
   static constexpr unsigned char max_move_tries = 2;
   std::vector<unsigned char> m_move_tries; // per vertex, this pass
@@ -369,8 +577,11 @@ private:
  * in `protected_vertices` never move; a valid mesh stays valid; the volume
  * is unchanged. Cells may be renumbered; adjacency is rebuilt at the end.
  *
+ * \param mesh the mesh, changed in place.
+ * \param options which tets are slivers, the passes, the vertex moves (`Sliver_options`).
  * \param protected_vertices  extra vertices never to move (one flag per
  *        vertex), or null; boundary vertices are always protected.
+ * \param visitor progress and cancellation (`Default_mesher_visitor`).
  * \throws Input_error if `protected_vertices` has the wrong size.
  * \pre `mesh` is valid (`check_validity(mesh).is_valid()`).
  */

@@ -63,7 +63,11 @@ struct Revised_delaunay_options
   /// Cubes along the longest side of the surface's bounding box: h = side / g.
   int granularity = 10;
   /// §3.2: what the surface optimization may do (target edge length h).
-  Surface_mode surface_mode = Surface_mode::automatic;
+  /// `none` by default: the input's facets, vertices and volume are kept
+  /// exactly; `automatic` simplifies dense inputs (input vertices go) and
+  /// refines coarse ones by butterfly (the volume moves toward the smooth
+  /// surface, +2.6% on sphere.off at g = 10); see doc/revised_delaunay.md.
+  Surface_mode surface_mode = Surface_mode::none;
   /// §3.4: lattice of the preset interior points (bcc: far fewer slivers).
   Lattice lattice = Lattice::bcc;
   /// §3.5: move the interior points (never the surface points) at random.
@@ -117,6 +121,8 @@ struct Revised_delaunay_report
   std::size_t recovery_rounds = 0;
   std::size_t steiner_points = 0;         ///< interior Steiner points (never on the surface)
   std::size_t flips = 0;                  ///< 2-3 and 3-2 flips of the recovery
+  std::size_t patches_refilled = 0;       ///< patches of missing facets re-filled as cones
+  std::size_t outer_regions_left_empty = 0; ///< their outer sides left empty (the cut drops them)
   std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
   std::size_t adjacency_errors_before = 0;
   bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
@@ -141,7 +147,8 @@ struct Revised_delaunay_report
                 ", surface vertices still lost " + s(lost_remaining));
     l.push_back("boundary: " + s(missing_facets_found) + " missing facets found, " + s(facets_recovered) +
                 " recovered, " + s(facets_still_missing) + " still missing, " + s(steiner_points) +
-                " interior Steiner points, " + s(flips) + " flips, " + s(recovery_rounds) + " rounds, " +
+                " interior Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " patches re-filled (" +
+                s(outer_regions_left_empty) + " outer sides left empty), " + s(recovery_rounds) + " rounds, " +
                 s(adjacency_errors_before) + "/" + s(adjacency_errors) + " adjacency errors");
     l.push_back("cut: " + s(tets_removed_outside) + " of " + s(tets_before_cut) + " tets removed (" +
                 (boundary_is_surface ? "across the surface facets" : "by centroid test") + "), " +
@@ -439,11 +446,26 @@ private:
       }
       // A later facet's flips may have helped an earlier one: re-check all.
       missing = missing_facets(m_work, m_core_facets);
+      // What flips leave: whole patches of missing facets, re-filled as cones.
+      if(!missing.empty())
+      {
+        std::vector<Triple> oriented;
+        for(Index f : missing)
+        {
+          const auto& t = m_facets[f];
+          oriented.push_back({m_surface_vertex[t[0]], m_surface_vertex[t[1]], m_surface_vertex[t[2]]});
+        }
+        for(const std::vector<Triple>& patch : recovery.missing_patches(oriented))
+          recovery.recover_patch(patch);
+        missing = missing_facets(m_work, m_core_facets);
+      }
       if(still.size() == missing.size() && pass > 0)
         break;
     }
     m_report.adjacency_errors = adjacency_errors(m_work);
     m_report.steiner_points = recovery.counts().steiner_points;
+    m_report.patches_refilled = recovery.counts().patches;
+    m_report.outer_regions_left_empty = recovery.counts().regions_left_empty;
     m_report.flips = recovery.counts().flips23 + recovery.counts().flips32;
     return missing;
   }

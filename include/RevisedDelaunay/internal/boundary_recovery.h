@@ -7,7 +7,10 @@
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/internal/delaunay_predicates.h>
 
+#include <CGAL/Gmpzf.h>
 #include <CGAL/Kernel/global_functions.h>
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
 
 #include <CGAL/enum.h>
 
@@ -15,6 +18,7 @@
 #include <cmath>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -187,6 +191,9 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
 struct Recovery_counts
 {
   std::size_t flips23 = 0, flips32 = 0, steiner_points = 0;
+  std::size_t patches = 0;            ///< patches re-filled as cones
+  std::size_t regions_left_empty = 0; ///< outer sides of patches left empty
+  std::size_t outer_steiner_points = 0; ///< on the outer side: the cut drops them
 };
 
 /*!
@@ -238,6 +245,203 @@ public:
         return has_face(a, b, c);
     }
     return has_face(a, b, c);
+  }
+
+  /*!
+   * Recovers a patch of missing facets (outward, joined by missing edges)
+   * at once, where flips fail: the cells meeting the patch form a cavity that
+   * the patch cuts in two; each side is re-filled as a cone from one of its
+   * vertices or from a point of its kernel (a Steiner point off the
+   * surface). The outer side, which the cut drops anyway, may be left empty
+   * when it is not star-shaped. Returns false, the mesh untouched, when the
+   * cavity is not of that shape.
+   */
+  bool recover_patch(const std::vector<Triple>& patch)
+  {
+    std::vector<Index> cavity;
+    if(!patch_cavity(patch, cavity))
+      return false;
+    // When the inner side is not star-shaped, the cavity grows into it.
+    std::vector<Cell> faces, below, above;
+    std::unordered_set<Triple, Triple_hash> open;
+    std::vector<Cell> fresh;
+    std::vector<Point_3> added;
+    for(int growth = 0;; ++growth)
+    {
+      faces.clear();
+      below.clear();
+      above.clear();
+      open.clear();
+      std::unordered_map<Index, char> in_cavity;
+      for(Index c : cavity)
+        in_cavity.emplace(c, 1);
+      // The cavity's boundary faces, outward, and the vertices they hold.
+      std::unordered_set<Index> on_boundary;
+      for(Index c : cavity)
+        for(int i = 0; i < 4; ++i)
+        {
+          const Index nb = m_.neighbors[c][i];
+          if(nb != no_index && in_cavity.count(nb))
+            continue;
+          const Cell f{m_.cells[c][outward_facet[i][0]], m_.cells[c][outward_facet[i][1]],
+                       m_.cells[c][outward_facet[i][2]], nb};
+          faces.push_back(f);
+          on_boundary.insert({f[0], f[1], f[2]});
+        }
+      // A surface vertex inside the cavity would be lost.
+      for(Index c : cavity)
+        for(Index v : m_.cells[c])
+          if(!on_boundary.count(v) && m_kind[v] != no_index)
+            return false;
+      // The patch's edges present in the mesh split the cavity's boundary into
+      // the faces above the patch and those below.
+      std::unordered_set<std::uint64_t> separators;
+      std::unordered_set<Index> patch_vertices;
+      for(const Triple& t : patch)
+        for(int k = 0; k < 3; ++k)
+        {
+          patch_vertices.insert(t[k]);
+          if(has_edge(t[k], t[(k + 1) % 3]))
+            separators.insert(edge_key(t[k], t[(k + 1) % 3]));
+        }
+      std::vector<Index> comp = boundary_components(faces, separators);
+      // Which side each component is on: votes of its vertices off the patch,
+      // by their side of the patch facets that the cells holding them meet.
+      std::unordered_map<Index, long> side_vote;
+      for(Index c : cavity)
+        for(const Triple& t : patch)
+        {
+          if(!cell_meets_patch(c, {t}))
+            continue;
+          for(Index v : m_.cells[c])
+            if(!patch_vertices.count(v))
+            {
+              const CGAL::Orientation o = orient(t[0], t[1], t[2], v);
+              side_vote[v] += (o == CGAL::POSITIVE) - (o == CGAL::NEGATIVE);
+            }
+        }
+      Index ncomp = 0;
+      for(Index k : comp)
+        ncomp = std::max(ncomp, k + 1);
+      if(ncomp != 2)
+        return false;
+      long vote[2] = {0, 0};
+      for(std::size_t k = 0; k < faces.size(); ++k)
+        for(int j = 0; j < 3; ++j)
+        {
+          auto it = side_vote.find(faces[k][j]);
+          if(it != side_vote.end())
+            vote[comp[k]] += it->second > 0 ? 1 : (it->second < 0 ? -1 : 0);
+        }
+      // A face holding an edge of a patch facet is on the side of that facet's
+      // plane its third vertex is on (a local, and so a reliable, vote).
+      for(std::size_t k = 0; k < faces.size(); ++k)
+        for(const Triple& t : patch)
+          for(int j = 0; j < 3; ++j)
+          {
+            const Index u = faces[k][j], v = faces[k][(j + 1) % 3], z = faces[k][(j + 2) % 3];
+            const bool shares = (u == t[0] || u == t[1] || u == t[2]) && (v == t[0] || v == t[1] || v == t[2]);
+            if(!shares || z == t[0] || z == t[1] || z == t[2])
+              continue;
+            const CGAL::Orientation o = orient(t[0], t[1], t[2], z);
+            vote[comp[k]] += 4 * ((o == CGAL::POSITIVE) - (o == CGAL::NEGATIVE));
+          }
+      if(vote[0] == 0 || vote[1] == 0 || (vote[0] > 0) == (vote[1] > 0))
+        return false;
+      const Index upper = vote[0] > 0 ? 0 : 1;
+      for(std::size_t k = 0; k < faces.size(); ++k)
+        (comp[k] == upper ? above : below).push_back(Cell{faces[k][0], faces[k][1], faces[k][2], no_index});
+      for(const Triple& t : patch)
+      {
+        below.push_back(Cell{t[0], t[1], t[2], no_index});
+        above.push_back(Cell{t[0], t[2], t[1], no_index});
+        open.insert(sorted_triple(t[0], t[1], t[2]));
+      }
+      if(fill_star_shaped(below, fresh, added))
+        break;
+      if(growth == 3)
+        return false;
+      for(std::size_t k = 0; k < faces.size(); ++k)
+      {
+        const Cell& f = faces[k];
+        if(comp[k] != upper && f[3] != no_index && !in_cavity.count(f[3]) &&
+           !m_surface.count(sorted_triple(f[0], f[1], f[2])))
+        {
+          in_cavity.emplace(f[3], 1);
+          cavity.push_back(f[3]);
+        }
+      }
+    }
+    const std::size_t inner_steiner = added.size();
+    bool left_empty = false;
+    if(!fill_star_shaped(above, fresh, added))
+    {
+      // The outer side stays empty: its faces become open.
+      for(const Cell& f : above)
+        open.insert(sorted_triple(f[0], f[1], f[2]));
+      left_empty = true;
+    }
+    // Steiner points got provisional indices past the end (see fill_star_shaped).
+    const std::size_t first_new = m_.points.size();
+    for(const Point_3& p : added)
+    {
+      m_.points.push_back(p);
+      m_kind.push_back(no_index);
+      m_vcell.push_back(no_index);
+    }
+    if(!replace(cavity, fresh, &open))
+    {
+      m_.points.resize(first_new);
+      m_kind.resize(first_new);
+      m_vcell.resize(first_new);
+      return false;
+    }
+    m_counts.steiner_points += inner_steiner;
+    m_counts.outer_steiner_points += added.size() - inner_steiner;
+    m_counts.regions_left_empty += left_empty;
+    ++m_counts.patches;
+    // A vertex of the cavity's boundary may have pointed into the cavity:
+    // point it at a cell outside instead.
+    for(const Cell& f : faces)
+      for(int j = 0; j < 3; ++j)
+      {
+        const Index v = f[j], s0 = m_vcell[v];
+        if((s0 == no_index || !m_.alive[s0] || m_.index_of(s0, v) < 0) && f[3] != no_index)
+          m_vcell[v] = f[3];
+      }
+    return true;
+  }
+
+  /// The missing facets (outward, core indices) grouped into patches joined
+  /// by edges missing from the mesh; sorted for determinism.
+  std::vector<std::vector<Triple>> missing_patches(const std::vector<Triple>& facets)
+  {
+    std::vector<Index> parent(facets.size());
+    for(Index k = 0; k < facets.size(); ++k)
+      parent[k] = k;
+    auto find = [&](Index k) {
+      while(parent[k] != k)
+        k = parent[k] = parent[parent[k]];
+      return k;
+    };
+    std::unordered_map<std::uint64_t, Index> first;
+    for(Index k = 0; k < facets.size(); ++k)
+      for(int j = 0; j < 3; ++j)
+      {
+        const Index a = facets[k][j], b = facets[k][(j + 1) % 3];
+        if(has_edge(a, b))
+          continue;
+        auto it = first.emplace(edge_key(a, b), k);
+        if(!it.second)
+          parent[find(k)] = find(it.first->second);
+      }
+    std::map<Index, std::vector<Triple>> groups;
+    for(Index k = 0; k < facets.size(); ++k)
+      groups[find(k)].push_back(facets[k]);
+    std::vector<std::vector<Triple>> out;
+    for(auto& g : groups)
+      out.push_back(std::move(g.second));
+    return out;
   }
 
   const Recovery_counts& counts() const { return m_counts; }
@@ -304,7 +508,8 @@ private:
    * outer faces of `old`. Returns false, with the mesh untouched, otherwise,
    * or if an inner face of `old` that disappears is a surface facet.
    */
-  bool replace(const std::vector<Index>& old, const std::vector<Cell>& fresh)
+  bool replace(const std::vector<Index>& old, const std::vector<Cell>& fresh,
+               const std::unordered_set<Triple, Triple_hash>* may_open = nullptr)
   {
     for(const Cell& t : fresh)
       if(orient(t[0], t[1], t[2], t[3]) != CGAL::POSITIVE)
@@ -352,8 +557,21 @@ private:
           fresh_faces.erase(it);
         }
       }
-    if(!fresh_faces.empty() || used_outer != outer.size())
-      return false;
+    // Faces in `may_open` may stay without a cell on one side: the region
+    // beyond them (outside the surface) is left empty.
+    for(const auto& f : fresh_faces)
+      if(!may_open || !may_open->count(f.first))
+        return false;
+    if(used_outer != outer.size())
+      for(const auto& o : outer)
+      {
+        bool used = false;
+        for(const Cell& t : fresh)
+          for(int i = 0; i < 4 && !used; ++i)
+            used = sorted_triple(t[(i + 1) & 3], t[(i + 2) & 3], t[(i + 3) & 3]) == o.first;
+        if(!used && (!may_open || !may_open->count(o.first)))
+          return false;
+      }
     for(const Triple& f : inner_old)
       if(!inner_new.count(f) && m_surface.count(f))
         return false;
@@ -374,10 +592,15 @@ private:
     for(std::size_t k = fresh.size(); k < old.size(); ++k)
       m_.alive[old[k]] = 0;
     std::unordered_map<Triple, std::pair<Index, int>, Triple_hash> open;
+    // Outer faces that stay open lose their neighbour.
+    for(const auto& o : outer)
+      if(o.second.first != no_index)
+        m_.neighbors[o.second.first][o.second.second] = no_index;
     for(std::size_t k = 0; k < fresh.size(); ++k)
     {
       const Index t = id[k];
       m_.cells[t] = fresh[k];
+      m_.neighbors[t] = Cell{no_index, no_index, no_index, no_index};
       for(int i = 0; i < 4; ++i)
       {
         const Triple f = m_.face(t, i);
@@ -720,6 +943,249 @@ private:
     return false;
   }
 
+  static std::uint64_t edge_key(Index a, Index b)
+  {
+    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  }
+
+  /// Whether closed segment xy meets the open triangle (a, b, c).
+  bool segment_meets_open_triangle(Index x, Index y, Index a, Index b, Index c) const
+  {
+    const CGAL::Orientation ox = orient(a, b, c, x), oy = orient(a, b, c, y);
+    if(ox == CGAL::ZERO && oy == CGAL::ZERO)
+    {
+      // In the facet's plane: an end strictly inside, or a proper crossing of an edge.
+      const Point_3 &A = m_.points[a], &B = m_.points[b], &C = m_.points[c];
+      for(Index e : {x, y})
+      {
+        const Point_3& E = m_.points[e];
+        if(CGAL::coplanar_orientation(A, B, C, E) == CGAL::POSITIVE &&
+           CGAL::coplanar_orientation(B, C, A, E) == CGAL::POSITIVE &&
+           CGAL::coplanar_orientation(C, A, B, E) == CGAL::POSITIVE)
+          return true;
+      }
+      const Index tri[3] = {a, b, c};
+      for(int k = 0; k < 3; ++k)
+        if(segments_cross(x, y, tri[k], tri[(k + 1) % 3]))
+          return true;
+      return false;
+    }
+    if(ox == CGAL::ZERO || oy == CGAL::ZERO || ox == oy)
+      return false;
+    const CGAL::Orientation o1 = orient(x, y, a, b), o2 = orient(x, y, b, c), o3 = orient(x, y, c, a);
+    return o1 != CGAL::ZERO && o1 == o2 && o2 == o3;
+  }
+
+  /// Whether segments xy and ab cross at a point inside both.
+  bool segments_cross(Index x, Index y, Index a, Index b) const
+  {
+    if(x == a || x == b || y == a || y == b || orient(x, y, a, b) != CGAL::ZERO)
+      return false;
+    const Point_3 &X = m_.points[x], &Y = m_.points[y], &A = m_.points[a], &B = m_.points[b];
+    if(CGAL::collinear(X, Y, A) || CGAL::collinear(X, Y, B) || CGAL::collinear(A, B, X) ||
+       CGAL::collinear(A, B, Y))
+      return false;
+    return CGAL::coplanar_orientation(X, Y, A, B) == CGAL::NEGATIVE &&
+           CGAL::coplanar_orientation(A, B, X, Y) == CGAL::NEGATIVE;
+  }
+
+  /// Whether (closed) cell c meets the patch's relative interior: one of its
+  /// edges meets an open facet, or crosses a missing edge of the patch.
+  bool cell_meets_patch(Index c, const std::vector<Triple>& patch)
+  {
+    const Cell& t = m_.cells[c];
+    // A missing edge through a face of the cell (the patch may touch the
+    // cell's edges only at its own vertices then).
+    for(const Triple& f : patch)
+      for(int k = 0; k < 3; ++k)
+      {
+        const Index a = f[k], b = f[(k + 1) % 3];
+        if(!m_missing_edges.count(edge_key(a, b)))
+          continue;
+        for(int i = 0; i < 4; ++i)
+          if(segment_meets_open_triangle(a, b, t[(i + 1) & 3], t[(i + 2) & 3], t[(i + 3) & 3]))
+            return true;
+      }
+    for(int i = 0; i < 4; ++i)
+      for(int j = i + 1; j < 4; ++j)
+        for(const Triple& f : patch)
+        {
+          if(segment_meets_open_triangle(t[i], t[j], f[0], f[1], f[2]))
+            return true;
+          for(int k = 0; k < 3; ++k)
+            if(segments_cross(t[i], t[j], f[k], f[(k + 1) % 3]))
+              return true;
+        }
+    return false;
+  }
+
+  /// The cells meeting the patch, grown from the stars of its vertices.
+  bool patch_cavity(const std::vector<Triple>& patch, std::vector<Index>& cavity)
+  {
+    std::unordered_set<Index> seen;
+    std::vector<Index> todo;
+    m_missing_edges.clear();
+    for(const Triple& t : patch)
+      for(int k = 0; k < 3; ++k)
+        if(!has_edge(t[k], t[(k + 1) % 3]))
+          m_missing_edges.insert(edge_key(t[k], t[(k + 1) % 3]));
+    for(const Triple& t : patch)
+      for(Index v : t)
+        for(Index c : star(v))
+          if(seen.insert(c).second)
+            todo.push_back(c);
+    std::sort(todo.begin(), todo.end()); // deterministic order
+    cavity.clear();
+    for(std::size_t k = 0; k < todo.size(); ++k)
+    {
+      const Index c = todo[k];
+      if(!cell_meets_patch(c, patch))
+        continue;
+      cavity.push_back(c);
+      if(cavity.size() > 4096)
+        return false;
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m_.neighbors[c][i];
+        if(nb != no_index && seen.insert(nb).second)
+          todo.push_back(nb);
+      }
+    }
+    return !cavity.empty();
+  }
+
+  /// Components of the cavity's boundary faces, joined across edges that are
+  /// not separators.
+  static std::vector<Index> boundary_components(const std::vector<Cell>& faces,
+                                                const std::unordered_set<std::uint64_t>& separators)
+  {
+    std::vector<Index> parent(faces.size());
+    for(Index k = 0; k < faces.size(); ++k)
+      parent[k] = k;
+    auto find = [&](Index k) {
+      while(parent[k] != k)
+        k = parent[k] = parent[parent[k]];
+      return k;
+    };
+    std::unordered_map<std::uint64_t, Index> first_face;
+    for(Index k = 0; k < faces.size(); ++k)
+      for(int j = 0; j < 3; ++j)
+      {
+        const std::uint64_t e = edge_key(faces[k][j], faces[k][(j + 1) % 3]);
+        if(separators.count(e))
+          continue;
+        auto it = first_face.emplace(e, k);
+        if(!it.second)
+          parent[find(k)] = find(it.first->second);
+      }
+    std::vector<Index> comp(faces.size());
+    std::unordered_map<Index, Index> id;
+    for(Index k = 0; k < faces.size(); ++k)
+      comp[k] = id.emplace(find(k), Index(id.size())).first->second;
+    return comp;
+  }
+
+  /*!
+   * Fills the region bounded by the outward faces `region` with a cone from
+   * a point that sees every face it is not on: a vertex of the region if one
+   * does, else a point of the region's kernel (its index is past the current
+   * points; the point goes in `added`). Cells are appended to `fresh`.
+   */
+  bool fill_star_shaped(const std::vector<Cell>& region, std::vector<Cell>& fresh, std::vector<Point_3>& added)
+  {
+    std::vector<Index> vertices;
+    for(const Cell& f : region)
+      vertices.insert(vertices.end(), {f[0], f[1], f[2]});
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    auto sees_all = [&](const Point_3& p, Index self) {
+      for(const Cell& f : region)
+      {
+        if(f[0] == self || f[1] == self || f[2] == self)
+          continue;
+        if(CGAL::orientation(m_.points[f[0]], m_.points[f[1]], m_.points[f[2]], p) != CGAL::NEGATIVE)
+          return false;
+      }
+      return true;
+    };
+    auto cone = [&](Index apex) {
+      for(const Cell& f : region)
+        if(f[0] != apex && f[1] != apex && f[2] != apex)
+          fresh.push_back(Cell{f[1], f[0], f[2], apex});
+    };
+    for(Index v : vertices)
+      if(sees_all(m_.points[v], v))
+      {
+        cone(v);
+        return true;
+      }
+    Point_3 p;
+    if(!kernel_point(region, p) || !sees_all(p, no_index))
+      return false;
+    cone(static_cast<Index>(m_.points.size() + added.size()));
+    added.push_back(p);
+    return true;
+  }
+
+  /*!
+   * A point deep in the kernel of the region (the centre of the largest ball
+   * inside all the faces' inner half-spaces), by CGAL's exact LP solver.
+   */
+  bool kernel_point(const std::vector<Cell>& region, Point_3& p) const
+  {
+    // Variables x, y, z, r: maximize r subject to n_f . x + r <= n_f . u_f,
+    // n_f the unit outward normal of face f; r <= 1 keeps it bounded.
+    CGAL::Quadratic_program<double> lp(CGAL::SMALLER, false, 0, false, 0);
+    int row = 0;
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for(const Cell& f : region)
+    {
+      double P[3][3];
+      for(int j = 0; j < 3; ++j)
+      {
+        const Point_3& q = m_.points[f[j]];
+        P[j][0] = CGAL::to_double(q.x());
+        P[j][1] = CGAL::to_double(q.y());
+        P[j][2] = CGAL::to_double(q.z());
+        for(int k = 0; k < 3; ++k)
+        {
+          lo[k] = std::min(lo[k], P[j][k]);
+          hi[k] = std::max(hi[k], P[j][k]);
+        }
+      }
+      const double u[3] = {P[1][0] - P[0][0], P[1][1] - P[0][1], P[1][2] - P[0][2]};
+      const double w[3] = {P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]};
+      const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if(!(len > 0))
+        continue;
+      for(int k = 0; k < 3; ++k)
+        lp.set_a(k, row, n[k] / len);
+      lp.set_a(3, row, 1.0);
+      lp.set_b(row, (n[0] * P[0][0] + n[1] * P[0][1] + n[2] * P[0][2]) / len);
+      ++row;
+    }
+    const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    for(int k = 0; k < 3; ++k)
+    {
+      lp.set_l(k, true, lo[k]);
+      lp.set_u(k, true, hi[k]);
+    }
+    lp.set_u(3, true, scale);
+    lp.set_c(3, -1.0);
+    const CGAL::Quadratic_program_solution<CGAL::Gmpzf> s = CGAL::solve_linear_program(lp, CGAL::Gmpzf());
+    if(!s.is_optimal())
+      return false;
+    double x[4];
+    int k = 0;
+    for(auto it = s.variable_values_begin(); it != s.variable_values_end() && k < 4; ++it, ++k)
+      x[k] = CGAL::to_double(*it);
+    if(k < 4 || !(x[3] > 1e-9 * scale))
+      return false;
+    p = Point_3(x[0], x[1], x[2]);
+    return true;
+  }
+
   double signed_volume(Index p, Index q, Index r, Index s) const
   {
     return internal::orientation_det(m_.points[p], m_.points[q], m_.points[r], m_.points[s]);
@@ -764,6 +1230,7 @@ private:
   std::vector<Index>& m_kind;
   std::vector<Index> m_vcell;
   std::vector<Index> m_star;
+  std::unordered_set<std::uint64_t> m_missing_edges; // of the patch being recovered
   Recovery_counts m_counts;
 };
 

@@ -184,14 +184,8 @@ public:
   void replace(const Index* old_cells, int n_old, const Cell* new_cells, int n_new, std::vector<Index>& slots)
   {
     // Outer faces of the cavity with the cell across them and its back index.
-    struct Outer
-    {
-      std::array<Index, 3> key;
-      Index across;
-      int back;
-    };
-    std::array<Outer, 16> outer;
-    int n_outer = 0;
+    std::vector<Outer>& outer = m_outer;
+    outer.clear();
     for(int k = 0; k < n_old; ++k)
     {
       const Index o = old_cells[k];
@@ -205,7 +199,7 @@ public:
           for(int j = 0; j < 4; ++j)
             if(m_mesh.neighbors[n][j] == o)
               back = j;
-        outer[n_outer++] = Outer{m_mesh.facet_key(o, i), n, back};
+        outer.push_back(Outer{m_mesh.facet_key(o, i), n, back});
       }
     }
 
@@ -250,7 +244,7 @@ public:
       {
         const std::array<Index, 3> key = m_mesh.facet_key(s, i);
         bool found = false;
-        for(int f = 0; f < n_outer && !found; ++f)
+        for(std::size_t f = 0; f < outer.size() && !found; ++f)
           if(outer[f].key == key)
           {
             found = true;
@@ -275,6 +269,18 @@ public:
       for(Index v : m_mesh.cells[s])
         m_vertex_cell[v] = s;
     }
+  }
+
+  /// A new free vertex at `p` (an interior Steiner point); cells come with `replace()`.
+  Index add_vertex(const Point_3& p)
+  {
+    const Index v = static_cast<Index>(m_mesh.points.size());
+    m_mesh.points.push_back(p);
+    if(m_mesh.input_vertex.size() + 1 == m_mesh.points.size())
+      m_mesh.input_vertex.push_back(no_index);
+    m_vertex_cell.push_back(no_index);
+    m_on_boundary.push_back(false);
+    return v;
   }
 
   /// Moves vertex `v` and rescores the cells of its star.
@@ -345,7 +351,14 @@ public:
   }
 
 private:
+  struct Outer
+  {
+    std::array<Index, 3> key;
+    Index across;
+    int back;
+  };
   Mesh& m_mesh;
+  std::vector<Outer> m_outer;
   std::vector<char> m_alive;
   std::vector<std::uint32_t> m_version;
   std::vector<double> m_min_dihedral;
