@@ -211,6 +211,40 @@ TEST(ImageInput, NiftiSpacingOriginAndFlippedAxis)
 }
 #endif
 
+// The fit's field keeps what the smoothing erases: a sheet one voxel thick
+// (a slab, plus a one-voxel rim sticking out of it) stays above 0.5 at voxel
+// resolution and its level 0.5 is at the midpoint between inside and outside
+// centres; the smoothed mask drops the rim under 0.5, which is where the
+// fine region of the fit's re-meshing is.
+TEST(ImageSegmentation, SharpFieldKeepsOneVoxelRims)
+{
+  internal::Label_volume v;
+  v.n = {{20, 20, 20}};
+  v.spacing = {{0.6, 0.6, 1.3}};
+  v.mask.assign(v.size(), 0);
+  for(long k = 6; k <= 13; ++k)
+    for(long j = 6; j <= 13; ++j)
+      for(long i = 6; i <= (k == 9 ? 16 : 11); ++i) // slice 9 sticks out by 5 voxels
+        v.mask[std::size_t(v.id(i, j, k))] = 1, ++v.count;
+  const std::vector<float> sharp = internal::sharp_indicator(v, 1.5);
+  const std::vector<float> smooth = internal::smoothed_mask(v, 1.0);
+  const auto at = [&](const auto& f, long i, long j, long k) { return f[std::size_t(v.id(i, j, k))]; };
+  EXPECT_GT(at(sharp, 15, 9, 9), 0.5f);  // inside the rim
+  EXPECT_LT(at(sharp, 15, 9, 10), 0.5f); // just above it
+  EXPECT_LT(at(sharp, 17, 9, 9), 0.5f);  // beyond its tip
+  EXPECT_LT(at(smooth, 15, 9, 9), 0.5f); // the smoothing erased it
+  // the level 0.5 of the trilinear interpolant at the midpoint beyond the
+  // rim's tip (the two centres there are each other's nearest)
+  const internal::Field_sampler f(v, sharp);
+  std::array<double, 3> g;
+  EXPECT_NEAR(f(v.point(16, 9, 9) + internal::Volume_kernel::Vector_3(0.3, 0, 0), g), 0.5, 1e-6);
+  EXPECT_LT(g[0], 0); // decreasing outward
+  const std::vector<std::uint8_t> fine = internal::thin_feature_region(v, smooth, 1.0, 2.0);
+  EXPECT_EQ(int(at(fine, 15, 9, 9)), 1);
+  EXPECT_EQ(int(at(fine, 3, 3, 3)), 0);  // far from it
+  EXPECT_EQ(int(at(fine, 8, 8, 12)), 0); // deep inside, where field and label agree
+}
+
 TEST(ImageSegmentation, BalloonRecoversEllipsoidVolume)
 {
   const std::array<double, 3> axes{{14, 11, 12}};
@@ -315,11 +349,12 @@ TEST(ImageSegmentation, GrayLevelThresholdAndWindow)
 }
 
 // The acceptance criteria of issue 6 on CGAL's liver.inr.gz (label 255).
-// DISABLED, known to fail: the Hausdorff distance is 4.6 voxels (1.5 asked;
-// the farthest label points are a one-voxel-thick rim of the liver's lowest
-// slice, which the smoothed field does not reach; every other check passes),
-// and the test takes 190 s (95 s CPU) on a loaded 2-core machine. Run it with
-// --gtest_also_run_disabled_tests --gtest_filter='*Liver*'.
+// DISABLED, known to fail: the Hausdorff distance is 1.72 voxels (1.5 asked;
+// the farthest label points are one-slice steps and rims that the fit to the
+// label follows only partly; every other check passes), and the test takes
+// over 2 minutes on the shared 2-core machine. Run it with
+// --gtest_also_run_disabled_tests --gtest_filter='*Liver*'
+// (doc/image_segmentation.md gives the measured numbers).
 TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
 {
   const std::string path = RD_DATA_DIR "/images/liver.inr.gz";

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -269,29 +270,29 @@ Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentatio
   internal::Organ organ = internal::prepare_organ(image, options, r);
   visitor.on_stage_end("organ", timer.time());
 
+  const double edge_length =
+    options.target_edge_length > 0 ? options.target_edge_length : internal::default_edge_length(image);
   Surface_mesh_3 sm;
   if(options.method == "balloon")
   {
     timer.reset();
     visitor.on_stage_begin("balloon");
     Balloon_parameters prm = options.balloon;
-    prm.target_edge_length =
-      options.target_edge_length > 0 ? options.target_edge_length : internal::default_edge_length(image);
+    prm.target_edge_length = edge_length;
     const internal::Label_volume& v = organ.volume;
-    internal::Field_sampler field(v, internal::smoothed_mask(v, prm.sigma));
+    std::vector<float> smooth = internal::smoothed_mask(v, prm.sigma);
+    std::optional<internal::Field_sampler> sharp;
+    std::vector<std::uint8_t> fine;
+    if(prm.fit_iterations > 0)
+    {
+      sharp.emplace(v, internal::sharp_indicator(v, prm.fit_width * (v.spacing[0] + v.spacing[1] + v.spacing[2]) / 3));
+      fine = internal::thin_feature_region(v, smooth, prm.fine_gap, prm.fine_radius);
+    }
+    internal::Field_sampler field(v, std::move(smooth));
     const auto s = v.ijk(organ.seed);
     const auto center = v.point(s[0], s[1], s[2]);
     const double radius = std::max(0.5 * organ.depth, 0.25 * std::min({v.spacing[0], v.spacing[1], v.spacing[2]}));
-    r.balloon.seed[0] = center.x(), r.balloon.seed[1] = center.y(), r.balloon.seed[2] = center.z();
-    r.balloon.initial_radius = radius;
-    // the label boundary (as measured: the 0.5 level of the binary mask) for the final fit
-    std::vector<internal::Volume_kernel::Point_3> boundary;
-    if(prm.fit_rounds > 0)
-    {
-      std::vector<std::array<std::size_t, 3>> triangles;
-      internal::marching_tetrahedra(v, boundary, triangles);
-    }
-    sm = internal::inflate_balloon(field, center, radius, prm, r.balloon, visitor, boundary);
+    sm = internal::inflate_balloon(field, sharp ? &*sharp : nullptr, sharp ? &fine : nullptr, center, radius, prm, r.balloon, visitor);
     r.balloon.seed[0] = center.x(), r.balloon.seed[1] = center.y(), r.balloon.seed[2] = center.z();
     r.balloon.initial_radius = radius;
     visitor.on_stage_end("balloon", timer.time());
@@ -316,6 +317,9 @@ Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentatio
         r.notices.push_back("butterfly: " + std::to_string(moved) +
                             " new vertices pulled toward their edge midpoints to prevent a self-intersection");
     }
+    // butterfly's new vertices can make a few poor triangles of fine ones
+    if(options.method == "balloon")
+      internal::improve_triangle_shapes(sm, 22.0, 0.5 * edge_length);
     visitor.on_stage_end("butterfly", timer.time());
   }
   timer.reset();
@@ -352,6 +356,9 @@ struct Segmentation_measures
   double label_volume = 0;            ///< voxels of the organ x voxel volume
   double volume_error = 0;            ///< (volume - label_volume) / label_volume
   double hausdorff_voxels = 0;        ///< to the label boundary, in voxels (each axis divided by its spacing)
+  double surface_to_label = 0;        ///< its two one-sided parts: from the surface's samples ...
+  double label_to_surface = 0;        ///< ... and from the label boundary's samples
+  double hausdorff_spacing = 0;       ///< largest sample spacing of either side, voxels (bound on what sampling misses)
   double seconds = 0;                 ///< segmentation time
 };
 
@@ -362,7 +369,8 @@ struct Segmentation_measures
  * organ's binary mask (through the midpoints of the edges between inside and
  * outside voxel centres). The Hausdorff distance is sampled
  * (internal/hausdorff.h) with each axis divided by its voxel spacing, with
- * at most `hausdorff_samples` samples per side; 0 skips it (and the volume
+ * at most `hausdorff_samples` samples per side (and never fewer than the
+ * vertices: a sampled value misses at most `hausdorff_spacing`); 0 skips it (and the volume
  * comparison) and leaves `hausdorff_voxels` and `label_volume` at 0.
  */
 inline Segmentation_measures measure_segmentation(const Surface_mesh_3& surface, const Voxel_image_3& image,
@@ -455,7 +463,11 @@ inline Segmentation_measures measure_segmentation(const Surface_mesh_3& surface,
   };
   scaled(soup);
   scaled(boundary);
-  m.hausdorff_voxels = internal::approximate_hausdorff_distance(soup, boundary, ho).distance;
+  const internal::Hausdorff_result h = internal::approximate_hausdorff_distance(soup, boundary, ho);
+  m.hausdorff_voxels = h.distance;
+  m.surface_to_label = h.a_to_b;
+  m.label_to_surface = h.b_to_a;
+  m.hausdorff_spacing = std::max(h.spacing_a, h.spacing_b);
   return m;
 }
 

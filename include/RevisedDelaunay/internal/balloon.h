@@ -8,13 +8,12 @@
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/internal/label_volume.h>
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/tangential_relaxation.h>
 #include <CGAL/Real_timer.h>
 #include <CGAL/boost/graph/generators.h>
 #include <CGAL/boost/graph/iterator.h>
@@ -23,6 +22,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <limits>
 #include <utility>
@@ -59,14 +59,22 @@ struct Balloon_parameters
   /// A level has converged when the RMS normal step falls below this
   /// fraction of its edge length.
   double tolerance = 0.02;
-  /// Final fit to the label boundary (experimental, off by default: it
-  /// brings the liver's Hausdorff distance from 3.3 to 1.9 voxels with sigma
-  /// 0.5, but its triangles fall to an 8 degree smallest angle): boundary
-  /// points farther than `fit_distance` voxels (each axis in its own voxel
-  /// units) from the balloon pull the nearest triangle toward them, for at
-  /// most `fit_rounds` moves.
-  int fit_rounds = 0;
-  double fit_distance = 0.9;
+  /// Final fit to the label at voxel resolution: after the balloon has
+  /// settled in the smoothed field, `fit_iterations` more iterations (re-meshed
+  /// every `remesh_every`) in the field of `sharp_indicator()`, whose level 0.5
+  /// is the label boundary itself, so that sheets and rims too thin to survive
+  /// the smoothing attract the front; 0 skips the fit.
+  int fit_iterations = 60;
+  /// Width of that field's ramp (its value is 0.5 +- distance / (2 width)),
+  /// in mean voxel spacings.
+  double fit_width = 2.0;
+  /// During the fit, triangles near thin features of the label (where it and
+  /// the smoothed field's level differ by more than `fine_gap` voxels, within
+  /// `fine_radius` voxels of there) are re-meshed to `fine_edge_ratio` times
+  /// the target edge length, so that the front can form rims one voxel thick.
+  double fine_edge_ratio = 0.5;
+  double fine_gap = 1.0;
+  double fine_radius = 3.0;
 };
 
 /// What the balloon did.
@@ -79,13 +87,84 @@ struct Balloon_report
   bool cancelled = false;
   std::size_t rejected_moves = 0;   ///< vertex moves undone to prevent a self-intersection or fold
   std::size_t rejected_remeshes = 0; ///< re-meshings undone for the same reason
-  int fit_rounds = 0;               ///< moves of the final fit to the label boundary
-  std::size_t fit_far_points = 0;   ///< boundary points still farther than fit_distance after it
+  int fit_iterations = 0;           ///< iterations of the final fit to the label
   double seed[3] = {0, 0, 0};
   double initial_radius = 0;
 };
 
 namespace internal {
+
+/// Smallest angle of a triangle of `tm`, degrees.
+inline double smallest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index fd)
+{
+  const auto h = halfedge(fd, tm);
+  const Surface_kernel::Point_3 p[3] = {tm.point(source(h, tm)), tm.point(target(h, tm)),
+                                        tm.point(target(next(h, tm), tm))};
+  double best = 180;
+  for(int i = 0; i < 3; ++i)
+  {
+    const Surface_kernel::Vector_3 a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
+    const double c = (a * b) / std::sqrt(a.squared_length() * b.squared_length());
+    best = std::min(best, std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / CGAL_PI);
+  }
+  return best;
+}
+
+/*!
+ * Improves the triangles of `tm` with an angle under `min_angle` degrees:
+ * needles lose their short edge (collapse, edges up to `collapse_length`),
+ * caps are flipped (PMP's `remove_almost_degenerate_faces()`), and the
+ * vertices of what is left, with their 1-rings, are relaxed in their tangent
+ * planes. Undone entirely if it makes the surface self-intersect. Returns the
+ * number of triangles still under `min_angle`.
+ */
+inline std::size_t improve_triangle_shapes(Surface_mesh_3& tm, double min_angle, double collapse_length)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  using face_descriptor = Surface_mesh_3::Face_index;
+  using vertex_descriptor = Surface_mesh_3::Vertex_index;
+  const auto bad_faces = [&]() {
+    std::vector<face_descriptor> bad;
+    for(face_descriptor fd : faces(tm))
+      if(smallest_angle(tm, fd) < min_angle)
+        bad.push_back(fd);
+    return bad;
+  };
+  std::vector<face_descriptor> bad = bad_faces();
+  if(bad.empty())
+    return 0;
+  const Surface_mesh_3 backup = tm;
+  // a needle: longest / shortest edge over 1 / (2 sin(min_angle / 2)), the
+  // ratio of the isosceles triangle of apex min_angle; a cap: an angle over 120
+  const double needle = 1.0 / (2.0 * std::sin(0.5 * min_angle * CGAL_PI / 180.0));
+  for(int round = 0; round < 4 && !bad.empty(); ++round)
+  {
+    PMP::experimental::remove_almost_degenerate_faces(bad, tm, std::cos(120.0 * CGAL_PI / 180.0), needle,
+                                                      collapse_length);
+    tm.collect_garbage();
+    std::vector<char> mark(num_vertices(tm), 0);
+    for(face_descriptor fd : bad_faces())
+      for(vertex_descriptor v : vertices_around_face(halfedge(fd, tm), tm))
+      {
+        mark[std::size_t(v)] = 1;
+        for(vertex_descriptor w : vertices_around_target(halfedge(v, tm), tm))
+          mark[std::size_t(w)] = 1;
+      }
+    std::vector<vertex_descriptor> relax;
+    for(vertex_descriptor v : vertices(tm))
+      if(mark[std::size_t(v)])
+        relax.push_back(v);
+    if(!relax.empty())
+      PMP::tangential_relaxation(relax, tm, CGAL::parameters::number_of_iterations(3));
+    bad = bad_faces();
+  }
+  if(PMP::does_self_intersect(tm) || !CGAL::is_valid_polygon_mesh(tm))
+  {
+    tm = backup;
+    return bad_faces().size();
+  }
+  return bad.size();
+}
 
 /*!
  * \brief Inflates a balloon from `center` (radius `radius`) in the field `f`
@@ -105,16 +184,15 @@ namespace internal {
  * 1-rings) and the test is repeated, so every accepted state is free of
  * self-intersections; the same holds for re-meshing.
  *
- * Last, the fit: the points `boundary` of the label boundary (world units)
- * that are farther than `fit_distance` voxels from the balloon pull the
- * vertices of their nearest triangle toward them, with the same safeguards.
- * Smoothing of the field rounds off thin rims and narrow clefts of the
- * label that the pressure and image forces alone cannot reach.
+ * Last, the fit: the same forces in the field `fit` (when given), whose
+ * level 0.5 is the label boundary at voxel resolution (`sharp_indicator()`):
+ * smoothing rounds off thin rims and narrow clefts of the label, which the
+ * front, already near them, then follows.
  */
 template <class Visitor>
-Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Point_3& center, double radius,
-                               const Balloon_parameters& prm, Balloon_report& report, Visitor& visitor,
-                               const std::vector<Volume_kernel::Point_3>& boundary = {})
+Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Field_sampler* fit, const std::vector<std::uint8_t>* fine,
+                               const Volume_kernel::Point_3& center, double radius, const Balloon_parameters& prm,
+                               Balloon_report& report, Visitor& visitor)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using Point = Surface_kernel::Point_3;
@@ -155,10 +233,39 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
     return !pairs.empty();
   };
 
+  // Is the face in the fine region (by its centroid's voxel)?
+  const Label_volume& vol = f.volume();
+  const auto in_fine_region = [&](face_descriptor fd) {
+    const auto h = halfedge(fd, tm);
+    const Point c = CGAL::centroid(tm.point(source(h, tm)), tm.point(target(h, tm)), tm.point(target(next(h, tm), tm)));
+    long idx[3];
+    for(int a = 0; a < 3; ++a)
+    {
+      idx[a] = long(std::floor((c[a] - vol.origin[a]) / vol.spacing[a] + 0.5));
+      if(idx[a] < 0 || idx[a] >= vol.n[a])
+        return false;
+    }
+    return (*fine)[std::size_t(vol.id(idx[0], idx[1], idx[2]))] != 0;
+  };
+  bool adaptive = false; // the fit's two edge lengths
   const auto remesh = [&](double length, unsigned rounds) {
     Surface_mesh_3 backup = tm;
-    PMP::isotropic_remeshing(faces(tm), length, tm,
-                             CGAL::parameters::number_of_iterations(rounds).number_of_relaxation_steps(3));
+    const auto np = CGAL::parameters::number_of_iterations(rounds).number_of_relaxation_steps(3);
+    if(adaptive)
+    {
+      std::vector<face_descriptor> coarse, small;
+      for(face_descriptor fd : faces(tm))
+        (in_fine_region(fd) ? small : coarse).push_back(fd);
+      PMP::isotropic_remeshing(coarse, length, tm, np);
+      tm.collect_garbage();
+      small.clear();
+      for(face_descriptor fd : faces(tm))
+        if(in_fine_region(fd))
+          small.push_back(fd);
+      PMP::isotropic_remeshing(small, length * prm.fine_edge_ratio, tm, np);
+    }
+    else
+      PMP::isotropic_remeshing(faces(tm), length, tm, np);
     tm.collect_garbage();
     ++report.remeshes;
     if(PMP::does_self_intersect(tm))
@@ -168,15 +275,17 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
     }
   };
 
-  // One iteration: returns the RMS normal step. A vertex with a non-null
-  // `pull` follows it (and the tangential smoothing) instead of the image.
-  bool relax_only = false;
-  const auto iterate = [&](double level_length, const std::vector<Vector>* pull) {
+  // One iteration in the field `*field`: returns the RMS normal step, and the
+  // largest one in `largest`.
+  const Field_sampler* field = &f;
+  double largest = 0;
+  const auto iterate = [&](double level_length) {
     auto vnormals = tm.add_property_map<vertex_descriptor, Vector>("v:balloon_normal", CGAL::NULL_VECTOR).first;
     PMP::compute_vertex_normals(tm, vnormals);
     const std::size_t nv = num_vertices(tm);
     std::vector<Vector> step(nv, CGAL::NULL_VECTOR);
     double sum_sq = 0;
+    largest = 0;
     for(vertex_descriptor v : vertices(tm))
     {
       const Point& p = tm.point(v);
@@ -193,36 +302,8 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
       }
       umbrella = umbrella / double(std::max(valence, 1));
       const double cap = prm.max_step * std::min(lmin, level_length);
-      if(relax_only)
-      {
-        // tangential smoothing alone: evens out triangles, keeps the shape
-        Vector s = prm.tangential_smoothing * (umbrella - (umbrella * n) * n);
-        const double len = std::sqrt(s.squared_length());
-        if(len > cap)
-          s = s * (cap / len);
-        step[std::size_t(v)] = s;
-        continue;
-      }
-      if(pull && (*pull)[std::size_t(v)] != CGAL::NULL_VECTOR)
-      {
-        Vector s = (*pull)[std::size_t(v)] + prm.tangential_smoothing * (umbrella - (umbrella * n) * n);
-        const double len = std::sqrt(s.squared_length());
-        if(len > cap)
-          s = s * (cap / len);
-        // a pull never takes a vertex clearly off the organ's boundary (a
-        // point of the far side of a thin wall or cleft could ask for that)
-        std::array<double, 3> gq;
-        const double there = f(p + s, gq);
-        const double sn = s * n;
-        if(!((sn > 0 && there < 0.1) || (sn < 0 && there > 0.9)))
-        {
-          step[std::size_t(v)] = s;
-          sum_sq += s.squared_length();
-          continue;
-        }
-      }
       std::array<double, 3> g;
-      const double value = f(p, g);
+      const double value = (*field)(p, g);
       const double gn = g[0] * n.x() + g[1] * n.y() + g[2] * n.z();
       double t;
       if(gn < -1e-3 / level_length) // image force: Newton step to the level 0.5
@@ -238,6 +319,7 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
         s = s * (cap / len);
       step[std::size_t(v)] = s;
       sum_sq += t * t;
+      largest = std::max(largest, std::abs(t));
     }
     tm.remove_property_map(vnormals);
 
@@ -296,91 +378,6 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
     return std::sqrt(sum_sq / double(nv));
   };
 
-  // The fit to the label boundary (see above). Distances are measured with
-  // each axis in its voxel units, as the Hausdorff criterion is.
-  const auto fit = [&](const std::vector<Volume_kernel::Point_3>& targets) {
-    using Primitive = CGAL::AABB_face_graph_triangle_primitive<Surface_mesh_3>;
-    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Surface_kernel, Primitive>>;
-    const auto& sp = f.volume().spacing;
-    const auto voxel_distance = [&](const Vector& d) {
-      const double x = d.x() / sp[0], y = d.y() / sp[1], z = d.z() / sp[2];
-      return std::sqrt(x * x + y * y + z * z);
-    };
-    // Only the points that were not close last time are queried again, with
-    // a full pass every few rounds (the front moves little per round).
-    std::vector<std::size_t> active(targets.size());
-    for(std::size_t i = 0; i < targets.size(); ++i)
-      active[i] = i;
-    for(int round = 0; round < prm.fit_rounds; ++round)
-    {
-      if(round > 0 && round % 10 == 0)
-      {
-        remesh(target_length, 1);
-        active.resize(targets.size());
-        for(std::size_t i = 0; i < targets.size(); ++i)
-          active[i] = i;
-      }
-      Tree tree(faces(tm).first, faces(tm).second, tm);
-      tree.accelerate_distance_queries();
-      const std::size_t nv = num_vertices(tm);
-      std::vector<Vector> pull(nv, CGAL::NULL_VECTOR);
-      std::vector<double> weight(nv, 0);
-      std::vector<std::size_t> still;
-      std::size_t far = 0;
-      for(std::size_t i : active)
-      {
-        const Point& q = targets[i];
-        const auto hit = tree.closest_point_and_primitive(q);
-        const Vector d = q - hit.first;
-        const double dv = voxel_distance(d);
-        if(dv > 0.5 * prm.fit_distance)
-          still.push_back(i);
-        if(dv <= prm.fit_distance)
-          continue;
-        ++far;
-        for(vertex_descriptor v : vertices_around_face(halfedge(hit.second, tm), tm))
-        {
-          // the nearer corner of the triangle is pulled harder
-          const double w = 1.0 / (1e-9 + std::sqrt(CGAL::squared_distance(tm.point(v), hit.first)));
-          pull[std::size_t(v)] = pull[std::size_t(v)] + w * d;
-          weight[std::size_t(v)] += w;
-        }
-      }
-      active.swap(still);
-      report.fit_far_points = far;
-      if(far == 0)
-        break;
-      for(std::size_t i = 0; i < nv; ++i)
-        if(weight[i] > 0)
-          pull[i] = pull[i] / weight[i];
-      // spread half of it to the 1-ring, so that the front bulges instead of spiking
-      std::vector<Vector> spread = pull;
-      for(vertex_descriptor v : vertices(tm))
-        if(weight[std::size_t(v)] == 0)
-        {
-          Vector sum = CGAL::NULL_VECTOR;
-          int k = 0;
-          for(vertex_descriptor w : vertices_around_target(halfedge(v, tm), tm))
-            if(weight[std::size_t(w)] > 0)
-              sum = sum + pull[std::size_t(w)], ++k;
-          if(k > 0)
-            spread[std::size_t(v)] = 0.5 * sum / double(k);
-        }
-      iterate(target_length, &spread);
-      ++report.fit_rounds;
-    }
-    // the pulls stretch triangles: re-mesh fully, as after the balloon (undone
-    // if it self-intersects), then relax tangentially
-    if(report.fit_rounds > 0)
-    {
-      remesh(target_length, 3);
-      relax_only = true;
-      for(int it = 0; it < 10; ++it)
-        iterate(target_length, nullptr);
-      relax_only = false;
-    }
-  };
-
   report.converged = false;
   report.levels = 0;
   int done = 0;
@@ -403,7 +400,7 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
     for(int it = 1; done < level_end; ++it)
     {
       const double l = level_edge();
-      const double rms = iterate(l, nullptr);
+      const double rms = iterate(l);
       ++done;
       visitor.on_progress("balloon", std::size_t(done), std::size_t(budget));
       if(visitor.should_stop())
@@ -423,15 +420,40 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Volume_kernel::Poin
     }
     report.converged = level_converged && level == 0;
   }
+  // The fit to the label at voxel resolution, re-meshed as the front moves
+  // into what the smoothing had rounded off.
+  if(fit && prm.fit_iterations > 0)
+  {
+    field = fit;
+    adaptive = fine != nullptr && prm.fine_edge_ratio > 0 && prm.fine_edge_ratio < 1;
+    remesh(target_length, 2);
+    for(int it = 1; it <= prm.fit_iterations; ++it)
+    {
+      iterate(target_length);
+      ++report.fit_iterations;
+      if(visitor.should_stop())
+      {
+        report.cancelled = true;
+        report.iterations = done;
+        return tm;
+      }
+      // the fit changes the front locally: it is done when no vertex moves
+      if(largest < prm.tolerance * target_length && it > 2)
+        break;
+      if(it % std::max(prm.remesh_every, 1) == 0)
+        remesh(target_length, 1);
+    }
+  }
   // Final shaping at the target length, then let the front settle on the
   // boundary again without re-meshing.
   remesh(target_length, 3);
   for(int it = 0; it < 20 && done < budget + 20; ++it, ++done)
-    if(iterate(target_length, nullptr) < prm.tolerance * target_length)
+    if(iterate(target_length) < prm.tolerance * target_length)
       break;
   report.iterations = done;
-  if(!boundary.empty() && prm.fit_rounds > 0)
-    fit(boundary);
+  // the two edge lengths of the fit meet with a few poor triangles
+  if(adaptive)
+    improve_triangle_shapes(tm, 25.0, target_length);
   return tm;
 }
 

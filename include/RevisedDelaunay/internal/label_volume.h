@@ -261,13 +261,14 @@ inline void distance_transform_1d(std::vector<double>& f, double step, std::vect
 }
 
 /// Squared Euclidean distance (world units) from each voxel centre to the
-/// nearest voxel centre outside the organ (0 outside).
-inline std::vector<double> squared_distance_to_outside(const Label_volume& v)
+/// nearest voxel centre outside the organ (0 outside), or, with `to_inside`,
+/// to the nearest one inside (0 inside).
+inline std::vector<double> squared_distance_to_outside(const Label_volume& v, bool to_inside = false)
 {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> dt(v.size());
   for(std::size_t i = 0; i < v.size(); ++i)
-    dt[i] = v.mask[i] ? inf : 0.0;
+    dt[i] = (v.mask[i] != 0) != to_inside ? inf : 0.0;
   std::vector<double> line, scratch, cut;
   std::vector<long> hull;
   for(int axis = 0; axis < 3; ++axis)
@@ -287,6 +288,60 @@ inline std::vector<double> squared_distance_to_outside(const Label_volume& v)
       }
   }
   return dt;
+}
+
+/*!
+ * The label at voxel resolution as a field for the balloon: 0.5 + sd / (2
+ * `width`), clamped to [0, 1], where sd is the signed distance of a voxel
+ * centre to the nearest centre on the other side of the label (+ inside,
+ * - outside, world units; exact Euclidean distance transform). Along the
+ * segment between an inside and an outside centre the level 0.5 of the
+ * trilinear interpolant is at the fraction d_in / (d_in + d_out): at the
+ * midpoint, where the label boundary (the marching iso-surface) is, when the
+ * two are each other's nearest (face neighbours across a flat boundary), and
+ * always between them. Unlike a Gaussian-smoothed mask, it keeps sheets one
+ * voxel thick.
+ */
+inline std::vector<float> sharp_indicator(const Label_volume& v, double width)
+{
+  const std::vector<double> in = squared_distance_to_outside(v, false);
+  const std::vector<double> out = squared_distance_to_outside(v, true);
+  std::vector<float> f(v.size());
+  for(std::size_t i = 0; i < v.size(); ++i)
+  {
+    const double sd = std::sqrt(in[i]) - std::sqrt(out[i]);
+    f[i] = float(std::max(0.0, std::min(1.0, 0.5 + 0.5 * sd / width)));
+  }
+  return f;
+}
+
+/*!
+ * Where the balloon needs finer triangles: the voxels on one side of the
+ * label that the level 0.5 of the smoothed field `smooth` puts on the other
+ * side and that are more than `gap` voxels (each axis in its voxel units)
+ * from any voxel that the field and the label agree on (thin rims and narrow
+ * clefts that the smoothing erased), dilated by `radius` voxels. 1 = fine.
+ */
+inline std::vector<std::uint8_t> thin_feature_region(const Label_volume& v, const std::vector<float>& smooth,
+                                                     double gap, double radius)
+{
+  Label_volume w = v;
+  w.spacing = {{1, 1, 1}};
+  // inside the label but outside the smoothed level: distance to the smoothed inside
+  for(std::size_t i = 0; i < v.size(); ++i)
+    w.mask[i] = smooth[i] >= 0.5f;
+  const std::vector<double> to_smooth_inside = squared_distance_to_outside(w, true);
+  const std::vector<double> to_smooth_outside = squared_distance_to_outside(w, false);
+  for(std::size_t i = 0; i < v.size(); ++i)
+  {
+    const bool missed = v.mask[i] ? to_smooth_inside[i] > gap * gap : to_smooth_outside[i] > gap * gap;
+    w.mask[i] = !missed; // the seeds of the region are the outside of this mask
+  }
+  const std::vector<double> to_seed = squared_distance_to_outside(w, false);
+  std::vector<std::uint8_t> fine(v.size());
+  for(std::size_t i = 0; i < v.size(); ++i)
+    fine[i] = to_seed[i] <= radius * radius;
+  return fine;
 }
 
 /// The mask smoothed by a separable Gaussian of `sigma` voxels along each axis.
