@@ -1,128 +1,274 @@
-// The revised Delaunay mesher against CGAL's Mesh_3 on femur, at g = 10, 20,
-// 40; Mesh_3's sizes are set from h so that the tet counts are comparable
-// (the counters say how close they are).
+// Whole meshers on polyhedral domains (femur, elephant, sphere): the
+// library's space, revised and traditional against CGAL's make_mesh_3 (with
+// the size mapping of examples/baselines.h), TetGen (-pY, -pq1.414) and Gmsh
+// (-3) as external processes, skipped when absent.
+//
+// Time is the mesher's wall time only (manual time): the quality report that
+// gives the counters is computed outside it. Counters: tets, tets_per_s,
+// min_dihedral, tets_below_5 / tets_below_10 (tets whose min dihedral angle
+// is under 5 / 10 degrees), vertex_pres (fraction of input vertices in the
+// mesh), facet_pres, hausdorff_rel (Hausdorff distance / bbox diagonal),
+// valid (1 if the mesh passes the validity check); for Mesh_3, TetGen and
+// Gmsh also time_ratio (their time / the revised mesher's at the same input
+// and g: > 1 means the revised mesher is faster) and tets_ratio (their tets /
+// the revised mesher's).
+//
+// Run:   bench_revised_vs_mesh_3 --benchmark_counters_tabular=true
+// Size mapping check (Mesh_3 over a range of cell-size factors, tets_ratio):
+//        RD_CALIBRATE_MESH_3=1 bench_revised_vs_mesh_3 --benchmark_filter=calibrate
+#include "../examples/baselines.h"
+
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
-
-#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
-#include <CGAL/Mesh_criteria_3.h>
-#include <CGAL/Mesh_triangulation_3.h>
-#include <CGAL/Polyhedral_mesh_domain_3.h>
-#include <CGAL/make_mesh_3.h>
+#include <RevisedDelaunay/space_disassembling_mesh_3.h>
+#include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <map>
 #include <string>
+#include <utility>
 
 using namespace RevisedDelaunay;
+namespace bl = RevisedDelaunay::baselines;
 
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Domain = CGAL::Polyhedral_mesh_domain_3<Surface_mesh_3, K>;
-using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
-using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
-using Criteria = CGAL::Mesh_criteria_3<Tr>;
+const char* input_name[] = {"femur", "elephant", "sphere"};
 
-const Surface_mesh_3& femur()
+const Surface_mesh_3& input(int i)
 {
-  static const Surface_mesh_3 s = read_surface(std::string(RD_DATA_DIR) + "/meshes/femur.off");
-  return s;
+  static std::map<int, Surface_mesh_3> cache;
+  auto it = cache.find(i);
+  if(it == cache.end())
+    it = cache.emplace(i, read_surface(std::string(RD_DATA_DIR) + "/meshes/" + input_name[i] + ".off")).first;
+  return it->second;
 }
 
-void set_quality(benchmark::State& state, const Quality_report& q, double seconds)
+double seconds_since(std::chrono::steady_clock::time_point start)
 {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+struct Revised_run
+{
+  double seconds = 0;
+  double tets = 0;
+};
+
+// The revised mesher's time and size per (input, g), for the ratios. Filled
+// by BM_revised; measured on demand when a peer runs without it (a filter).
+std::map<std::pair<int, int>, Revised_run>& revised_runs()
+{
+  static std::map<std::pair<int, int>, Revised_run> runs;
+  return runs;
+}
+
+Mesh_result_3<> mesh_revised(int in, int g)
+{
+  Revised_delaunay_options o;
+  o.granularity = g;
+  return revised_delaunay_mesh_3(input(in), o);
+}
+
+const Revised_run& revised_run(int in, int g)
+{
+  auto it = revised_runs().find({in, g});
+  if(it == revised_runs().end())
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const Mesh_result_3<> r = mesh_revised(in, g);
+    Revised_run run{seconds_since(start), double(r.mesh.cells.size())};
+    it = revised_runs().emplace(std::make_pair(in, g), run).first;
+  }
+  return it->second;
+}
+
+void set_quality(benchmark::State& state, const Tetrahedral_mesh_3<>& mesh, const Surface_mesh_3& surface,
+                 double seconds)
+{
+  const Quality_report q = compute_quality_3(mesh, &surface);
   state.counters["tets"] = double(q.output_tets);
   state.counters["tets_per_s"] = seconds > 0 ? double(q.output_tets) / seconds : 0;
   state.counters["min_dihedral"] = q.min_dihedral;
   state.counters["tets_below_5"] = double(q.slivers_min_dihedral_below_5);
+  state.counters["tets_below_10"] = double(q.slivers_min_dihedral_below_10);
+  state.counters["vertex_pres"] = q.vertex_preservation;
   state.counters["facet_pres"] = q.facet_preservation;
-  state.counters["volume_err"] = q.volume_error;
+  state.counters["hausdorff_rel"] = q.hausdorff_over_diagonal;
+  state.counters["valid"] = q.validity.is_valid() ? 1 : 0;
+}
+
+void set_ratios(benchmark::State& state, int in, int g, double seconds, double tets)
+{
+  const Revised_run& rev = revised_run(in, g);
+  state.counters["time_ratio"] = rev.seconds > 0 ? seconds / rev.seconds : 0;
+  state.counters["tets_ratio"] = rev.tets > 0 ? tets / rev.tets : 0;
+}
+
+// --- the library's meshers -------------------------------------------------
+
+template <class Run>
+void run_own(benchmark::State& state, Run&& run)
+{
+  const int in = int(state.range(0));
+  state.SetLabel(input_name[in]);
+  Mesh_result_3<> r;
+  double seconds = 0;
+  for(auto _ : state)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    r = run();
+    seconds = seconds_since(start);
+    state.SetIterationTime(seconds);
+  }
+  set_quality(state, r.mesh, input(in), seconds);
+}
+
+void BM_space(benchmark::State& state)
+{
+  Space_disassembling_options o;
+  o.granularity = int(state.range(1));
+  run_own(state, [&] { return space_disassembling_mesh_3(input(int(state.range(0))), o); });
 }
 
 void BM_revised(benchmark::State& state)
 {
-  Revised_delaunay_options o;
-  o.granularity = int(state.range(0));
-  o.surface_mode = Surface_mode(state.range(1));
-  Quality_report q;
-  double seconds = 0;
+  const int in = int(state.range(0)), g = int(state.range(1));
+  double seconds = 0, tets = 0;
+  state.SetLabel(input_name[in]);
+  Mesh_result_3<> r;
   for(auto _ : state)
   {
-    CGAL::Real_timer t;
-    t.start();
-    Mesh_result_3<> r = revised_delaunay_mesh_3(femur(), o);
-    seconds = t.time();
-    state.PauseTiming();
-    Quality_options qo;
-    qo.compute_hausdorff = false;
-    q = compute_quality_3(r.mesh, &femur(), qo);
-    state.ResumeTiming();
+    const auto start = std::chrono::steady_clock::now();
+    r = mesh_revised(in, g);
+    seconds = seconds_since(start);
+    state.SetIterationTime(seconds);
   }
-  set_quality(state, q, seconds);
+  tets = double(r.mesh.cells.size());
+  revised_runs()[{in, g}] = Revised_run{seconds, tets};
+  set_quality(state, r.mesh, input(in), seconds);
 }
 
-// Mesh_3 with cell_size ~ h and facet_size ~ h (the revised mesher's
-// spacing), facet_distance h/10, radius-edge 3; then the optimizers Mesh_3
-// runs by default (perturb and exude).
-void BM_mesh_3(benchmark::State& state)
+void BM_traditional(benchmark::State& state)
 {
-  const double h = granularity_spacing(femur(), int(state.range(0)));
-  const double size = h * double(state.range(1)) / 100.0; // scale to match tet counts
-  Quality_report q;
-  double seconds = 0;
+  run_own(state, [&] { return traditional_delaunay_mesh_3(input(int(state.range(0)))); });
+}
+
+// --- peers ----------------------------------------------------------------
+
+// One peer run per iteration; a failed or absent peer ends the benchmark
+// with SkipWithError, which Google Benchmark reports without counters.
+template <class Run>
+void run_peer(benchmark::State& state, int in, int g, Run&& run)
+{
+  state.SetLabel(input_name[in]);
+  bl::Baseline_result r;
   for(auto _ : state)
   {
-    CGAL::Real_timer t;
-    t.start();
-    Domain domain(femur());
-    Criteria criteria(CGAL::parameters::facet_angle = 25, CGAL::parameters::facet_size = size,
-                      CGAL::parameters::facet_distance = size / 10, CGAL::parameters::cell_radius_edge_ratio = 3,
-                      CGAL::parameters::cell_size = size);
-    C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria);
-    seconds = t.time();
-    state.PauseTiming();
-    // To our container, for the same quality measures.
-    Tetrahedral_mesh_3<K> m;
-    std::map<Tr::Vertex_handle, Index> id;
-    for(auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+    r = run();
+    if(r.status != bl::Run_status::ok)
     {
-      Tetrahedral_mesh_3<K>::Cell cell;
-      for(int i = 0; i < 4; ++i)
-      {
-        auto v = c->vertex(i);
-        auto it = id.find(v);
-        if(it == id.end())
-        {
-          it = id.emplace(v, Index(m.points.size())).first;
-          m.points.push_back(K::Point_3(v->point().x(), v->point().y(), v->point().z()));
-          m.input_vertex.push_back(no_index);
-        }
-        cell[i] = it->second;
-      }
-      if(CGAL::orientation(m.points[cell[0]], m.points[cell[1]], m.points[cell[2]], m.points[cell[3]]) ==
-         CGAL::NEGATIVE)
-        std::swap(cell[0], cell[1]);
-      m.cells.push_back(cell);
+      state.SkipWithError((std::string(to_string(r.status)) + ": " + r.message).c_str());
+      return;
     }
-    m.update_adjacency();
-    Quality_options qo;
-    qo.compute_hausdorff = false;
-    q = compute_quality_3(m, &femur(), qo);
-    state.ResumeTiming();
+    state.SetIterationTime(r.seconds);
   }
-  set_quality(state, q, seconds);
+  set_quality(state, r.mesh, input(in), r.seconds);
+  set_ratios(state, in, g, r.seconds, double(r.mesh.cells.size()));
+}
+
+void BM_mesh_3(benchmark::State& state)
+{
+  const int in = int(state.range(0)), g = int(state.range(1));
+  // at the revised mesher's tet count (see run_mesh_3 and doc/benchmarks.md)
+  bl::Tet_count_target target;
+  target.tets = std::size_t(revised_run(in, g).tets);
+  run_peer(state, in, g, [&] { return bl::run_mesh_3(input(in), g, bl::Mesh_3_size_mapping(), target); });
+}
+
+// The size mapping alone (no count matching): Mesh_3 with cell and facet
+// sizes = factor * h (and facet distance = factor * h / 10), factor =
+// range(2) / 100; tets_ratio shows how far each factor is from the revised
+// mesher's count.
+void BM_calibrate_mesh_3(benchmark::State& state)
+{
+  const int in = int(state.range(0)), g = int(state.range(1));
+  bl::Mesh_3_size_mapping m;
+  m.cell_size_factor = m.facet_size_factor = double(state.range(2)) / 100;
+  m.facet_distance_factor = m.cell_size_factor / 10;
+  run_peer(state, in, g, [&] { return bl::run_mesh_3(input(in), g, m); });
+}
+
+void BM_tetgen_pY(benchmark::State& state)
+{
+  const int in = int(state.range(0));
+  run_peer(state, in, int(state.range(1)), [&] { return bl::run_tetgen(input(in), "pY"); });
+}
+
+void BM_tetgen_pq1_414(benchmark::State& state)
+{
+  const int in = int(state.range(0));
+  run_peer(state, in, int(state.range(1)), [&] { return bl::run_tetgen(input(in), "pq1.414"); });
+}
+
+void BM_gmsh(benchmark::State& state)
+{
+  const int in = int(state.range(0)), g = int(state.range(1));
+  run_peer(state, in, g, [&] { return bl::run_gmsh(input(in), g); });
+}
+
+// (input, g): femur at g = 10, 20, 40 (issue #4's speed target), elephant
+// and sphere at 10 and 20 (at 40 the sphere has ~400k tets and Mesh_3 takes
+// minutes per run: too long for a shared machine).
+void inputs_and_granularities(benchmark::internal::Benchmark* b)
+{
+  for(int g : {10, 20, 40})
+    b->Args({0, g});
+  for(int in = 1; in < 3; ++in)
+    for(int g : {10, 20})
+      b->Args({in, g});
+  b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+
+// The size-independent peers (TetGen, traditional) once per input; the g
+// argument only picks the revised run of the ratios.
+void inputs_only(benchmark::internal::Benchmark* b)
+{
+  for(int in = 0; in < 3; ++in)
+    b->Args({in, 20});
+  b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 }
 
 } // namespace
 
-// (granularity, surface mode: 0 none, 3 automatic)
-BENCHMARK(BM_revised)->Args({10, 0})->Args({20, 0})->Args({40, 0})->Args({10, 3})->Args({20, 3})->Args({40, 3})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
-// (granularity, size as % of h)
-BENCHMARK(BM_mesh_3)->Args({10, 100})->Args({20, 100})->Args({40, 100})->Args({10, 60})->Args({20, 60})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_revised)->Apply(inputs_and_granularities);
+BENCHMARK(BM_mesh_3)->Apply(inputs_and_granularities);
+BENCHMARK(BM_space)->Apply(inputs_and_granularities);
+BENCHMARK(BM_traditional)->Apply(inputs_only);
+BENCHMARK(BM_gmsh)->Apply(inputs_and_granularities);
+BENCHMARK(BM_tetgen_pY)->Apply(inputs_only);
+BENCHMARK(BM_tetgen_pq1_414)->Apply(inputs_only);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv)
+{
+  // The calibration sweep is long: only on request.
+  if(const char* c = std::getenv("RD_CALIBRATE_MESH_3"); c && std::string(c) == "1")
+  {
+    auto* b = benchmark::RegisterBenchmark("BM_calibrate_mesh_3", BM_calibrate_mesh_3);
+    for(int in = 0; in < 3; ++in)
+      for(int g : {10, 20})
+        for(int factor : {60, 70, 80})
+          b->Args({in, g, factor});
+    b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+  }
+  benchmark::Initialize(&argc, argv);
+  if(benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -20,7 +20,9 @@ namespace RevisedDelaunay {
  * `side_of_oriented_sphere(p,q,r,s,t,counters)` with CGAL's sign conventions.
  * Here a semi-static double filter runs first; when it cannot certify the
  * sign, the call is counted as a filter failure and handed to the kernel's
- * own predicate, which is exact for EPICK. The in-sphere test of the core is
+ * own predicate, which is exact for EPICK; it is also counted as an exact
+ * evaluation when interval arithmetic (the kernel's next stage) cannot
+ * decide it either. The in-sphere test of the core is
  * strict, so co-spherical and co-planar inputs need no perturbation.
  */
 struct Exact_predicates
@@ -67,6 +69,7 @@ struct Exact_predicates
     if(certain)
       return o;
     ++c.filter_failures;
+    c.exact_evaluations += !internal::interval_orientation_is_certain(p, q, r, s);
     return CGAL::orientation(p, q, r, s);
   }
 
@@ -93,6 +96,7 @@ struct Exact_predicates
         return CGAL::ON_NEGATIVE_SIDE;
     }
     ++c.filter_failures;
+    c.exact_evaluations += !internal::interval_in_sphere_is_certain(p, q, r, s, t);
     return CGAL::side_of_oriented_sphere(p, q, r, s, t);
   }
 

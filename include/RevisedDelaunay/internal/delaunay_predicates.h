@@ -4,6 +4,8 @@
 #ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_PREDICATES_H
 #define REVISED_DELAUNAY_INTERNAL_DELAUNAY_PREDICATES_H
 
+#include <CGAL/Interval_nt.h>
+#include <CGAL/Simple_cartesian.h>
 #include <CGAL/enum.h>
 #include <CGAL/number_utils.h>
 
@@ -19,6 +21,9 @@ struct Predicate_counters
   std::size_t in_sphere_calls = 0;
   /// calls the double filter could not decide (went to exact arithmetic)
   std::size_t filter_failures = 0;
+  /// of those, the calls interval arithmetic could not decide either: the
+  /// ones the kernel evaluated with exact (multi-precision) numbers
+  std::size_t exact_evaluations = 0;
 };
 
 namespace internal {
@@ -158,6 +163,34 @@ inline double in_sphere_det_fast(const P& p, const P& q, const P& r, const P& s,
   const double zw12 = ptz * rt2 - pt2 * rtz, zw13 = ptz * qt2 - pt2 * qtz, zw14 = ptz * st2 - pt2 * stz;
   const double zw23 = rtz * qt2 - rt2 * qtz, zw24 = rtz * st2 - rt2 * stz, zw34 = qtz * st2 - qt2 * stz;
   return (xy12 * zw34 - xy13 * zw24 + xy14 * zw23) + (xy23 * zw14 - xy24 * zw13 + xy34 * zw12);
+}
+
+// Whether interval arithmetic decides the predicate: EPICK's second stage,
+// after its static filter, before exact numbers. Called only after our
+// double filters failed, to count the exact evaluations; costs nothing on
+// the fast path.
+using Interval_kernel = CGAL::Simple_cartesian<CGAL::Interval_nt<false>>;
+
+template <class P>
+inline Interval_kernel::Point_3 to_interval_point(const P& p)
+{
+  return Interval_kernel::Point_3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+}
+
+template <class P>
+inline bool interval_orientation_is_certain(const P& p, const P& q, const P& r, const P& s)
+{
+  CGAL::Protect_FPU_rounding<true> rounding; // Interval_nt<false> needs rounding towards +inf
+  return CGAL::is_certain(Interval_kernel::Orientation_3()(to_interval_point(p), to_interval_point(q),
+                                                            to_interval_point(r), to_interval_point(s)));
+}
+
+template <class P>
+inline bool interval_in_sphere_is_certain(const P& p, const P& q, const P& r, const P& s, const P& t)
+{
+  CGAL::Protect_FPU_rounding<true> rounding;
+  return CGAL::is_certain(Interval_kernel::Side_of_oriented_sphere_3()(
+      to_interval_point(p), to_interval_point(q), to_interval_point(r), to_interval_point(s), to_interval_point(t)));
 }
 
 } // namespace internal
