@@ -104,3 +104,11 @@ endif()
 if(RD_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()
+
+# What ctest needs (tests and tools, not the benchmarks): `scripts/test`
+# builds only this, `scripts/demo` builds everything.
+get_property(rd_check_targets GLOBAL PROPERTY RD_CHECK_TARGETS)
+add_custom_target(rd_checks)
+if(rd_check_targets)
+  add_dependencies(rd_checks ${rd_check_targets})
+endif()

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace rd_cli {
 
@@ -80,6 +81,30 @@ struct Usage_error : std::runtime_error
 {
   using std::runtime_error::runtime_error;
 };
+
+/*!
+ * Walks the arguments: `on(a, value)` for each argument `a`, where
+ * `value()` takes the next argument as the option's value (a Usage_error if
+ * there is none). `--help` and `-h` throw an empty Usage_error: the caller
+ * prints its usage.
+ */
+template <class F>
+void for_each_argument(int argc, char** argv, F&& on)
+{
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  for(std::size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if(i + 1 >= args.size())
+        throw Usage_error("option " + a + " needs a value");
+      return args[++i];
+    };
+    if(a == "--help" || a == "-h")
+      throw Usage_error("");
+    on(a, value);
+  }
+}
 
 } // namespace rd_cli
 

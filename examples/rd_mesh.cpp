@@ -78,18 +78,8 @@ struct Options
 Options parse(int argc, char** argv)
 {
   Options o;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  for(std::size_t i = 0; i < args.size(); ++i)
-  {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if(i + 1 >= args.size())
-        throw rd_cli::Usage_error("option " + a + " needs a value");
-      return args[++i];
-    };
-    if(a == "--help" || a == "-h")
-      throw rd_cli::Usage_error("");
-    else if(a == "--algorithm")
+  rd_cli::for_each_argument(argc, argv, [&](const std::string& a, auto& value) {
+    if(a == "--algorithm")
       o.algorithm = value();
     else if(a == "--granularity")
       o.granularity = int(rd_cli::parse_int(a, value()));
@@ -181,7 +171,7 @@ Options parse(int argc, char** argv)
       o.input = a;
     else
       throw rd_cli::Usage_error("more than one input: " + o.input + " and " + a);
-  }
+  });
   if(o.input.empty())
     throw rd_cli::Usage_error("no input surface given");
   if(o.algorithm != "space" && o.algorithm != "revised" && o.algorithm != "traditional" && o.algorithm != "all")

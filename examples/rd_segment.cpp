@@ -22,6 +22,11 @@ const char* usage =
     "  --seed-point X,Y,Z start of the balloon, world units (default: the deepest voxel)\n"
     "  --edge-length E    balloon edge length before subdivision (default: 2 mean voxel spacings)\n"
     "  --butterfly N      rounds of butterfly subdivision (default: 1)\n"
+    "  --sigma S          Gaussian smoothing of the label for the balloon, voxels (default: 1)\n"
+    "  --fit N            iterations of the balloon's final fit to the label (default: 60; 0: none)\n"
+    "  --fine-ratio R     edge length near thin features of the label, fraction of the target (default: 0.5)\n"
+    "  --fine-gap G       voxels by which the smoothed level misses the label to need fine triangles (default: 1)\n"
+    "  --samples N        Hausdorff samples per side, at least the vertices (default: 200000)\n"
     "  --output FILE.off  write the surface\n"
     "  --compare          run both methods and print the comparison table\n"
     "  --quiet            no progress on stderr\n";
@@ -55,20 +60,11 @@ int main(int argc, char** argv)
   std::string input, output;
   Image_segmentation_options o;
   bool compare = false, quiet = false;
+  std::size_t samples = 200000;
   try
   {
-    std::vector<std::string> args(argv + 1, argv + argc);
-    for(std::size_t i = 0; i < args.size(); ++i)
-    {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if(i + 1 >= args.size())
-          throw rd_cli::Usage_error("option " + a + " needs a value");
-        return args[++i];
-      };
-      if(a == "--help" || a == "-h")
-        throw rd_cli::Usage_error("");
-      else if(a == "--label")
+    rd_cli::for_each_argument(argc, argv, [&](const std::string& a, auto& value) {
+      if(a == "--label")
         o.label = rd_cli::parse_int(a, value());
       else if(a == "--threshold")
         o.threshold = rd_cli::parse_double(a, value());
@@ -88,6 +84,16 @@ int main(int argc, char** argv)
         o.target_edge_length = rd_cli::parse_double(a, value());
       else if(a == "--butterfly")
         o.butterfly_rounds = int(rd_cli::parse_int(a, value()));
+      else if(a == "--sigma")
+        o.balloon.sigma = rd_cli::parse_double(a, value());
+      else if(a == "--fit")
+        o.balloon.fit_iterations = int(rd_cli::parse_int(a, value()));
+      else if(a == "--fine-ratio")
+        o.balloon.fine_edge_ratio = rd_cli::parse_double(a, value());
+      else if(a == "--fine-gap")
+        o.balloon.fine_gap = rd_cli::parse_double(a, value());
+      else if(a == "--samples")
+        samples = std::size_t(rd_cli::parse_int(a, value()));
       else if(a == "--output")
         output = value();
       else if(a == "--compare")
@@ -100,7 +106,7 @@ int main(int argc, char** argv)
         input = a;
       else
         throw rd_cli::Usage_error("more than one input: " + input + " and " + a);
-    }
+    });
     if(input.empty())
       throw rd_cli::Usage_error("no input image given");
   }
@@ -146,15 +152,14 @@ int main(int argc, char** argv)
         std::cerr << "[rd_segment] balloon: " << report.balloon.iterations << " iterations, "
                   << report.balloon.remeshes << " re-meshings, " << report.balloon.rejected_moves
                   << " vertex moves undone, seed (" << report.balloon.seed[0] << ", " << report.balloon.seed[1]
-                  << ", " << report.balloon.seed[2] << "), radius " << report.balloon.initial_radius << "; fit: "
-                  << report.balloon.fit_rounds << " moves, " << report.balloon.fit_far_points
-                  << " boundary points still farther than " << om.balloon.fit_distance << " voxel\n";
+                  << ", " << report.balloon.seed[2] << "), radius " << report.balloon.initial_radius << ", "
+                  << report.balloon.fit_iterations << " iterations of the fit to the label\n";
       if(!output.empty() && method == o.method)
       {
         if(!CGAL::IO::write_OFF(output, surface, CGAL::parameters::stream_precision(17)))
           throw Output_error("cannot write '" + output + "'");
       }
-      Segmentation_measures m = measure_segmentation(surface, image, om);
+      Segmentation_measures m = measure_segmentation(surface, image, om, samples);
       m.seconds = report.seconds;
       measures.push_back(m);
     }
@@ -182,6 +187,9 @@ int main(int argc, char** argv)
     print_row("label voxel volume (mm^3)", measures, &M::label_volume, " %12.0f |");
     print_row("volume error", measures, &M::volume_error, " %+12.4f |");
     print_row("Hausdorff to label boundary (vox)", measures, &M::hausdorff_voxels, " %12.3f |");
+    print_row("  surface -> label boundary (vox)", measures, &M::surface_to_label, " %12.3f |");
+    print_row("  label boundary -> surface (vox)", measures, &M::label_to_surface, " %12.3f |");
+    print_row("  sample spacing (vox)", measures, &M::hausdorff_spacing, " %12.3f |");
     print_row("time (s)", measures, &M::seconds, " %12.2f |");
     return 0;
   }

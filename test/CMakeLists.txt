@@ -7,6 +7,7 @@ file(GLOB RD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c
 foreach(src ${RD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  set_property(GLOBAL APPEND PROPERTY RD_CHECK_TARGETS ${name})
   target_link_libraries(${name} PRIVATE RevisedDelaunay::RevisedDelaunay GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${RD_WARNINGS} -UNDEBUG)
   target_compile_definitions(${name} PRIVATE

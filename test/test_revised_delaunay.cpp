@@ -228,3 +228,16 @@ TEST(TraditionalDelaunay, ConvexHullOfTheSurfacePoints)
     vcut += CGAL::to_double(cut.mesh.volume(c));
   EXPECT_LT(std::abs(vcut - CGAL::to_double(oracle.volume())), 0.1 * CGAL::to_double(oracle.volume()));
 }
+
+// With a tight bounding cube, flat hull tets reach a corner and are cut with
+// it, which pinched elephant's hull at an edge; the hull must be whole.
+TEST(TraditionalDelaunay, ElephantHullIsAClosedManifold)
+{
+  const Surface_mesh_3& s = surface("elephant");
+  const auto r = traditional_delaunay_mesh_3(s);
+  const Mesh_validity v = check_validity(r.mesh);
+  EXPECT_TRUE(v.is_valid());
+  EXPECT_TRUE(v.boundary_is_closed_manifold());
+  EXPECT_EQ(r.mesh.points.size(), s.number_of_vertices());
+}
+

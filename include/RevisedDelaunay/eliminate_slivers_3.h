@@ -569,13 +569,16 @@ private:
  * predicate) and their worst min dihedral angle is strictly larger than that
  * of the tets it removes. Otherwise its free vertices are moved (smoothing,
  * perturbation), a move being kept only if the worst min dihedral of the
- * vertex's star strictly rises and the star stays positive (exact). Passes
- * repeat until no tet changes or `max_passes`.
+ * vertex's star strictly rises and the star stays positive (exact). A tet
+ * that neither improves gets an interior Steiner point if one raises the
+ * worst angle around it (`Sliver_options::steiner_points`). Passes repeat
+ * until no tet changes or `max_passes`.
  *
  * Guarantees: boundary facets are kept (the same vertex triples, outward,
  * with their `input_facet` tags); boundary vertices and the vertices marked
- * in `protected_vertices` never move; a valid mesh stays valid; the volume
- * is unchanged. Cells may be renumbered; adjacency is rebuilt at the end.
+ * in `protected_vertices` never move; Steiner points are appended (after the
+ * existing vertices, `input_vertex` no_index), never on the boundary; a
+ * valid mesh stays valid; the volume is unchanged. Cells may be renumbered; adjacency is rebuilt at the end.
  *
  * \param mesh the mesh, changed in place.
  * \param options which tets are slivers, the passes, the vertex moves (`Sliver_options`).

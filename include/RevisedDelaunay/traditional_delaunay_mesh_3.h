@@ -38,9 +38,11 @@ struct Traditional_delaunay_options
  * \brief The Delaunay tetrahedralization of the vertices of `surface`, with
  * exact predicates, as vtkDelaunay3D builds it: the points are inserted in a
  * bounding cube split into 5 tets (§3.3), and the tets touching the cube's
- * corners are dropped at the end. The result is the convex hull of the
- * points, up to hull tets so flat that their circumsphere reaches a corner
- * (vtkDelaunay3D drops those as well). With `drop_outside_tets`, the tets
+ * corners are dropped at the end. The cube is put 1,000 times farther out
+ * than the mesher's, so that the result is the convex hull of the points:
+ * with a tight cube, hull tets so flat that their circumsphere reaches a
+ * corner go too (vtkDelaunay3D drops those), and the hull gets pinched
+ * (elephant.off: a non-manifold edge). With `drop_outside_tets`, the tets
  * whose centroid is outside the surface are dropped too.
  * Boundary facets that are surface facets carry its index in `input_facet`.
  */
@@ -79,7 +81,9 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
   std::size_t dropped = 0;
   const bool done =
       stage("Delaunay insertion", [&] {
-        Delaunay_3<GT> dt(points);
+        // Corners far out: the cut at them then leaves the convex hull (near
+        // the box, flat hull facets have circumspheres reaching a corner).
+        Delaunay_3<GT> dt(points, 1e3);
         const Insert_report r = dt.insert(points);
         if(r.duplicates > 0)
           result.notices.push_back(std::to_string(r.duplicates) + " duplicate surface points inserted once");
