@@ -158,6 +158,59 @@ TEST(Delaunay3Predicates, FilteredSignsAgreeWithTheKernel)
   EXPECT_GT(c.filter_failures, 1000u); // the near-degenerate half
 }
 
+// `exact_evaluations` counts the filter failures that interval arithmetic
+// cannot decide either. A zero computed without rounding (points of an
+// axis-aligned plane) is decided by intervals; a zero that rounding blurs
+// (a tilted plane, a large sphere) needs exact numbers; well separated
+// points need neither.
+TEST(Delaunay3Predicates, ExactEvaluationsAreTheUndecidedFilterFailures)
+{
+  RD::internal::Portable_random rng(6);
+  RD::Exact_predicates pred;
+  auto dyadic = [&] { return std::floor(rng.uniform01() * 524288) / 1048576; }; // k / 2^20 in [0, 0.5)
+  RD::Predicate_counters flat;
+  for(int it = 0; it < 500; ++it)
+  {
+    Point p[4];
+    for(Point& q : p)
+      q = Point(dyadic(), dyadic(), 2.0);
+    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], flat), CGAL::ZERO);
+  }
+  EXPECT_EQ(flat.filter_failures, 500u);
+  EXPECT_EQ(flat.exact_evaluations, 0u);
+
+  RD::Predicate_counters blurred;
+  for(int it = 0; it < 500; ++it)
+  {
+    Point p[4];
+    for(Point& q : p)
+    {
+      const double x = dyadic(), y = dyadic();
+      q = Point(x, y, 1.0 - x - y); // exact: the plane x + y + z = 1
+    }
+    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], blurred), CGAL::ZERO);
+    // signed permutations of (a, b, c), shifted: five integer points of one sphere
+    const double a = std::floor(1e4 + 9e4 * rng.uniform01()), b = std::floor(1e4 + 9e4 * rng.uniform01()),
+                 c = std::floor(1e4 + 9e4 * rng.uniform01()), o = 1e5;
+    const Point s[5] = {Point(o + a, o + b, c), Point(o + b, o + a, c), Point(o + c, o + a, b), Point(o - a, o + b, c),
+                        Point(o + a, o - b, c)};
+    if(CGAL::orientation(s[0], s[1], s[2], s[3]) == CGAL::ZERO)
+      continue;
+    ASSERT_EQ(pred.side_of_oriented_sphere(s[0], s[1], s[2], s[3], s[4], blurred), CGAL::ON_ORIENTED_BOUNDARY);
+  }
+  EXPECT_LE(blurred.exact_evaluations, blurred.filter_failures);
+  EXPECT_GT(blurred.exact_evaluations, 500u);
+
+  RD::Predicate_counters separated;
+  for(int it = 0; it < 1000; ++it)
+  {
+    const Point p[4] = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0.25, 0.25, 0.5 + rng.uniform01())};
+    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], separated), CGAL::POSITIVE);
+  }
+  EXPECT_EQ(separated.filter_failures, 0u);
+  EXPECT_EQ(separated.exact_evaluations, 0u);
+}
+
 TEST(Delaunay3Predicates, StaticFilterAgreesWithTheKernel)
 {
   // the same kind of inputs, all in [0, 3]^3, with the static stage enabled
