@@ -595,6 +595,19 @@ inline std::string describe_failure(const std::string& program, const Process_re
   return program + " " + why + (tail.empty() ? "" : ": " + tail);
 }
 
+/// The path of `name` (see `find_program`), or empty with `r` marked absent.
+inline std::string program_or_absent(Baseline_result& r, const std::string& name, const char* env,
+                                     const External_options& options)
+{
+  const std::string program = find_program(options.program, env, name);
+  if(program.empty())
+  {
+    r.status = Run_status::absent;
+    r.message = absence(name, env, options.program);
+  }
+  return program;
+}
+
 /// A peer's run that failed: status, reason and, if asked, its files kept.
 inline Baseline_result& failed_run(Baseline_result& r, const std::string& program, const Process_result& p,
                                    const std::string& log, Temporary_directory& dir, bool keep_files)
@@ -670,13 +683,9 @@ inline Baseline_result run_tetgen(const Surface_mesh_3& surface, const std::stri
                                   const External_options& options = {})
 {
   Baseline_result r;
-  const std::string program = find_program(options.program, "RD_TETGEN", "tetgen");
+  const std::string program = detail::program_or_absent(r, "tetgen", "RD_TETGEN", options);
   if(program.empty())
-  {
-    r.status = Run_status::absent;
-    r.message = detail::absence("tetgen", "RD_TETGEN", options.program);
     return r;
-  }
   try
   {
     Temporary_directory dir("rd_tetgen");
@@ -783,13 +792,9 @@ inline Baseline_result run_gmsh(const Surface_mesh_3& surface, int granularity,
                                 const External_options& options = {})
 {
   Baseline_result r;
-  const std::string program = find_program(options.program, "RD_GMSH", "gmsh");
+  const std::string program = detail::program_or_absent(r, "gmsh", "RD_GMSH", options);
   if(program.empty())
-  {
-    r.status = Run_status::absent;
-    r.message = detail::absence("gmsh", "RD_GMSH", options.program);
     return r;
-  }
   try
   {
     const double h = granularity_spacing(surface, granularity);

@@ -6,6 +6,8 @@
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
 #include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -14,14 +16,7 @@ using namespace RevisedDelaunay;
 
 namespace {
 
-const Surface_mesh_3& surface(const std::string& name)
-{
-  static std::map<std::string, Surface_mesh_3> cache;
-  auto it = cache.find(name);
-  if(it == cache.end())
-    it = cache.emplace(name, read_surface(std::string(RD_DATA_DIR) + "/meshes/" + name + ".off")).first;
-  return it->second;
-}
+const Surface_mesh_3& surface(const std::string& name) { return rd_test::sample_surface(name + ".off"); }
 
 Quality_report quality(const Mesh_result_3<>& r, const Surface_mesh_3& s)
 {

@@ -6,6 +6,8 @@
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -16,14 +18,7 @@ using namespace RevisedDelaunay;
 
 namespace {
 
-const Surface_mesh_3& surface(const std::string& name)
-{
-  static std::map<std::string, Surface_mesh_3> cache;
-  auto it = cache.find(name);
-  if(it == cache.end())
-    it = cache.emplace(name, read_surface(std::string(RD_DATA_DIR) + "/meshes/" + name)).first;
-  return it->second;
-}
+const Surface_mesh_3& surface(const std::string& name) { return rd_test::sample_surface(name); }
 
 double cube_edge(const Surface_mesh_3& s, int g)
 {

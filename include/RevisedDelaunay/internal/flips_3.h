@@ -315,17 +315,7 @@ public:
         if(n != no_index)
           n = new_id[n];
 
-    struct Key_hash
-    {
-      std::size_t operator()(const std::array<Index, 3>& k) const
-      {
-        std::uint64_t h = k[0];
-        h = h * 0x9E3779B97F4A7C15ull ^ k[1];
-        h = h * 0x9E3779B97F4A7C15ull ^ k[2];
-        return static_cast<std::size_t>(h ^ (h >> 29));
-      }
-    };
-    std::unordered_map<std::array<Index, 3>, Index, Key_hash> tags;
+    std::unordered_map<std::array<Index, 3>, Index, Vertex_triple_hash> tags;
     tags.reserve(m_mesh.boundary.size());
     for(const Boundary_facet& f : m_mesh.boundary)
       if(f.input_facet != no_index)
