@@ -2,6 +2,7 @@
 // Delaunay baseline, at library level.
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
 #include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
@@ -98,11 +99,10 @@ TEST(RevisedDelaunay, ExactCubicLatticeInsertsEveryKeptPoint)
 }
 
 // Done-when properties on a closed surface with well shaped triangles.
-void expect_conforming_boundary(const std::string& name, int g, double min_dihedral,
+void expect_conforming_boundary(const std::string& name, const Surface_mesh_3& s, int g, double min_dihedral,
                                 std::size_t max_below_5 = std::size_t(-1))
 {
   SCOPED_TRACE(name + " g=" + std::to_string(g));
-  const Surface_mesh_3& s = surface(name);
   Revised_delaunay_options o;
   o.granularity = g;
   o.surface_mode = Surface_mode::none;
@@ -135,6 +135,12 @@ void expect_conforming_boundary(const std::string& name, int g, double min_dihed
   EXPECT_EQ(steiner_on_surface, 0u);
 }
 
+void expect_conforming_boundary(const std::string& name, int g, double min_dihedral,
+                                std::size_t max_below_5 = std::size_t(-1))
+{
+  expect_conforming_boundary(name, surface(name), g, min_dihedral, max_below_5);
+}
+
 TEST(RevisedDelaunay, SphereKeepsTheSurfaceFacetForFacet) { expect_conforming_boundary("sphere", 10, 10.0); }
 TEST(RevisedDelaunay, SphereG20) { expect_conforming_boundary("sphere", 20, 10.0); }
 // Elephant's triangles are well shaped (all angles over 30°): min dihedral >= 10°.
@@ -148,6 +154,20 @@ TEST(RevisedDelaunay, BlobbyKeepsTheSurface) { expect_conforming_boundary("blobb
 // under 5°: at most 8, 10x fewer than Gmsh's 85 and tetgen -pY's 1,455.
 TEST(RevisedDelaunay, FemurKeepsTheSurface) { expect_conforming_boundary("femur", 10, 0.0, 8); }
 TEST(RevisedDelaunay, FemurG20KeepsTheSurface) { expect_conforming_boundary("femur", 20, 0.0, 8); }
+// Femur simplified to h = 0.05 (1,708 faces): a patch of 3 missing facets
+// whose cavity holds every cell around one of the patch's border edges, so
+// the present surface facet beyond it has the cavity on both sides. It was
+// left missing (non-manifold cut) until such facets joined the patch.
+TEST(RevisedDelaunay, SimplifiedFemurPatchesAroundABorderEdge)
+{
+  Surface_optimization_options so;
+  so.mode = Surface_mode::simplify;
+  so.target_edge_length = 0.05;
+  const Surface_mesh_3 simplified = optimize_surface_3(surface("femur"), so);
+  ASSERT_LT(simplified.number_of_faces(), 2000u);
+  for(int g : {10, 20, 30})
+    expect_conforming_boundary("simplified femur", simplified, g, 0.0);
+}
 
 TEST(RevisedDelaunay, DeterministicAndReportsInNotices)
 {

@@ -351,20 +351,28 @@ private:
     std::vector<Index> best_cavity;
     qm::Vec3 best_point{};
     std::vector<Index> cavity;
-    for(const qm::Vec3& x : candidates)
-    {
-      const Point_3 s(x[0], x[1], x[2]);
-      double worst_old = 10, worst_new = 10;
-      if(!insertion_cavity(ws, c, s, cavity, worst_old, worst_new))
-        continue;
-      if(worst_new > worst_old + m_move.min_gain && worst_new > best)
+    // Each candidate with its Bowyer-Watson cavity; failing that, with the
+    // smallest cavity holding it (the mesh is no longer Delaunay near the
+    // boundary, so the sphere test may swallow a vertex where the small
+    // cavity does not).
+    for(bool bowyer_watson : {true, false})
+      for(const qm::Vec3& x : candidates)
       {
-        best = worst_new;
-        best_cavity = cavity;
-        best_point = x;
-        old_min = worst_old;
+        // Good enough (nothing marked by angle) ends the search.
+        if((!bowyer_watson && best >= 0) || best >= m_min_dihedral)
+          break;
+        const Point_3 s(x[0], x[1], x[2]);
+        double worst_old = 10, worst_new = 10;
+        if(!insertion_cavity(ws, c, s, bowyer_watson, best, cavity, worst_old, worst_new))
+          continue;
+        if(worst_new > worst_old + m_move.min_gain && worst_new > best)
+        {
+          best = worst_new;
+          best_cavity = cavity;
+          best_point = x;
+          old_min = worst_old;
+        }
       }
-    }
     if(best < 0)
       return false;
     (void)old_min;
@@ -387,12 +395,14 @@ private:
   }
 
   /*!
-   * The Bowyer-Watson cavity of `s` from the cell holding it (found near
-   * `c`), within the boundary; false if `s` is not near, the cone is not
-   * positive, or a vertex would be left inside.
+   * The cavity of `s`: `c`, the cell holding `s` (found near `c`) and, if
+   * `bowyer_watson`, the cells whose circumsphere holds `s`, grown until star-shaped
+   * from `s`, within the boundary. False if `s` is not near, the cone is not
+   * positive, a vertex would be left inside, or the cone's worst angle
+   * would not beat both `to_beat` and the cavity's.
    */
-  bool insertion_cavity(const Sliver_workspace_3<GT>& ws, Index c, const typename GT::Point_3& s,
-                        std::vector<Index>& cavity, double& worst_old, double& worst_new) const
+  bool insertion_cavity(const Sliver_workspace_3<GT>& ws, Index c, const typename GT::Point_3& s, bool bowyer_watson,
+                        double to_beat, std::vector<Index>& cavity, double& worst_old, double& worst_new) const
   {
     const auto& mesh = ws.mesh();
     auto P = [&](Index v) -> const typename GT::Point_3& { return mesh.points[v]; };
@@ -423,9 +433,12 @@ private:
     if(start == no_index)
       return false;
     cavity.assign(1, start);
+    if(start != c)
+      cavity.push_back(c); // the sliver goes in any case
     ws.new_visit();
-    ws.first_visit(start);
-    for(std::size_t k = 0; k < cavity.size(); ++k)
+    for(Index k : cavity)
+      ws.first_visit(k);
+    for(std::size_t k = 0; bowyer_watson && k < cavity.size(); ++k)
     {
       if(cavity.size() > 64)
         return false;
@@ -480,6 +493,8 @@ private:
           return false;
         on_faces.insert(on_faces.end(), {a, b, d});
         worst_new = std::min(worst_new, tet_quality(P(a), P(b), P(d), s).min_dihedral);
+        if(worst_new <= std::max(to_beat, worst_old + m_move.min_gain))
+          return false; // cannot win: the rest is not worth computing
       }
     std::sort(all.begin(), all.end());
     all.erase(std::unique(all.begin(), all.end()), all.end());

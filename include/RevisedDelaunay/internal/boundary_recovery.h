@@ -256,8 +256,9 @@ public:
    * when it is not star-shaped. Returns false, the mesh untouched, when the
    * cavity is not of that shape.
    */
-  bool recover_patch(const std::vector<Triple>& patch)
+  bool recover_patch(const std::vector<Triple>& missing)
   {
+    std::vector<Triple> patch = missing;
     std::vector<Index> cavity;
     if(!patch_cavity(patch, cavity))
       return false;
@@ -275,6 +276,9 @@ public:
       std::unordered_map<Index, char> in_cavity;
       for(Index c : cavity)
         in_cavity.emplace(c, 1);
+      // A surface facet with the cavity on both sides would be lost: it
+      // joins the patch, to be rebuilt with it.
+      absorb_inner_facets(cavity, in_cavity, patch);
       // The cavity's boundary faces, outward, and the vertices they hold.
       std::unordered_set<Index> on_boundary;
       for(Index c : cavity)
@@ -295,15 +299,20 @@ public:
             return false;
       // The patch's edges present in the mesh split the cavity's boundary into
       // the faces above the patch and those below.
-      std::unordered_set<std::uint64_t> separators;
+      // Only the patch's border separates (an edge of one patch facet).
+      std::unordered_map<std::uint64_t, int> edge_uses;
       std::unordered_set<Index> patch_vertices;
       for(const Triple& t : patch)
         for(int k = 0; k < 3; ++k)
         {
           patch_vertices.insert(t[k]);
-          if(has_edge(t[k], t[(k + 1) % 3]))
-            separators.insert(edge_key(t[k], t[(k + 1) % 3]));
+          ++edge_uses[edge_key(t[k], t[(k + 1) % 3])];
         }
+      std::unordered_set<std::uint64_t> separators;
+      for(const Triple& t : patch)
+        for(int k = 0; k < 3; ++k)
+          if(edge_uses[edge_key(t[k], t[(k + 1) % 3])] == 1 && has_edge(t[k], t[(k + 1) % 3]))
+            separators.insert(edge_key(t[k], t[(k + 1) % 3]));
       std::vector<Index> comp = boundary_components(faces, separators);
       // Which side each component is on: votes of its vertices off the patch,
       // by their side of the patch facets that the cells holding them meet.
@@ -364,8 +373,10 @@ public:
       for(std::size_t k = 0; k < faces.size(); ++k)
       {
         const Cell& f = faces[k];
+        // Cells on the patch's border stay out: with all cells around a
+        // border edge inside, the two sides would merge.
         if(comp[k] != upper && f[3] != no_index && !in_cavity.count(f[3]) &&
-           !m_surface.count(sorted_triple(f[0], f[1], f[2])))
+           !m_surface.count(sorted_triple(f[0], f[1], f[2])) && !holds_separator(f[3], separators))
         {
           in_cavity.emplace(f[3], 1);
           cavity.push_back(f[3]);
@@ -445,6 +456,75 @@ public:
   }
 
   const Recovery_counts& counts() const { return m_counts; }
+
+private:
+  /*!
+   * Adds to `patch` the surface facets that are inner faces of the cavity,
+   * those next to the patch first; each is oriented against the patch facet
+   * it shares an edge with (the surface is consistently oriented).
+   */
+  void absorb_inner_facets(const std::vector<Index>& cavity, const std::unordered_map<Index, char>& in_cavity,
+                           std::vector<Triple>& patch) const
+  {
+    std::unordered_set<Triple, Triple_hash> in_patch;
+    std::unordered_map<std::uint64_t, std::pair<Index, Index>> directed; // edge key -> (u, v), u->v in the patch
+    auto add = [&](const Triple& t) {
+      patch.push_back(t);
+      in_patch.insert(sorted_triple(t[0], t[1], t[2]));
+      for(int k = 0; k < 3; ++k)
+        directed[edge_key(t[k], t[(k + 1) % 3])] = {t[k], t[(k + 1) % 3]};
+    };
+    {
+      std::vector<Triple> start;
+      start.swap(patch);
+      for(const Triple& t : start)
+        add(t);
+    }
+    std::vector<Triple> inner;
+    for(Index c : cavity)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m_.neighbors[c][i];
+        if(nb == no_index || nb < c || !in_cavity.count(nb))
+          continue; // each inner face once
+        const Triple f = m_.face(c, i);
+        const Triple key = sorted_triple(f[0], f[1], f[2]);
+        if(m_surface.count(key) && !in_patch.count(key))
+          inner.push_back(key);
+      }
+    std::sort(inner.begin(), inner.end()); // deterministic
+    for(bool grown = true; grown;)
+    {
+      grown = false;
+      for(const Triple& f : inner)
+      {
+        if(in_patch.count(f))
+          continue;
+        for(int k = 0; k < 3 && !grown; ++k)
+        {
+          auto it = directed.find(edge_key(f[k], f[(k + 1) % 3]));
+          if(it == directed.end())
+            continue;
+          const Index u = it->second.first, v = it->second.second;
+          const Index w = f[0] + f[1] + f[2] - u - v;
+          add(Triple{v, u, w}); // the patch runs u->v, its neighbour v->u
+          grown = true;
+        }
+      }
+    }
+  }
+
+  bool holds_separator(Index c, const std::unordered_set<std::uint64_t>& separators) const
+  {
+    const Cell& t = m_.cells[c];
+    for(int i = 0; i < 4; ++i)
+      for(int j = i + 1; j < 4; ++j)
+        if(separators.count(edge_key(t[i], t[j])))
+          return true;
+    return false;
+  }
+
+public:
 
 private:
   CGAL::Orientation orient(Index p, Index q, Index r, Index s) const
