@@ -26,6 +26,8 @@ const char* usage =
     "  --fit N            iterations of the balloon's final fit to the label (default: 60; 0: none)\n"
     "  --fine-ratio R     edge length near thin features of the label, fraction of the target (default: 0.5)\n"
     "  --fine-gap G       voxels by which the smoothed level misses the label to need fine triangles (default: 1)\n"
+    "  --pull N           rounds of the last pull onto the label boundary (default: 5; 0: none)\n"
+    "  --pull-distance D  voxels from the label boundary beyond which the pull acts (default: 1)\n"
     "  --samples N        Hausdorff samples per side, at least the vertices (default: 200000)\n"
     "  --output FILE.off  write the surface\n"
     "  --compare          run both methods and print the comparison table\n"
@@ -92,6 +94,10 @@ int main(int argc, char** argv)
         o.balloon.fine_edge_ratio = rd_cli::parse_double(a, value());
       else if(a == "--fine-gap")
         o.balloon.fine_gap = rd_cli::parse_double(a, value());
+      else if(a == "--pull")
+        o.balloon.pull_rounds = int(rd_cli::parse_int(a, value()));
+      else if(a == "--pull-distance")
+        o.balloon.pull_distance = rd_cli::parse_double(a, value());
       else if(a == "--samples")
         samples = std::size_t(rd_cli::parse_int(a, value()));
       else if(a == "--output")
@@ -154,6 +160,17 @@ int main(int argc, char** argv)
                   << " vertex moves undone, seed (" << report.balloon.seed[0] << ", " << report.balloon.seed[1]
                   << ", " << report.balloon.seed[2] << "), radius " << report.balloon.initial_radius << ", "
                   << report.balloon.fit_iterations << " iterations of the fit to the label\n";
+      if(method == "balloon" && !quiet && o.balloon.pull_rounds > 0)
+      {
+        const Boundary_pull_report& p = report.balloon.pull;
+        std::cerr << "[rd_segment] balloon: pull to the label boundary: " << p.rounds << " rounds; label points over "
+                  << o.balloon.pull_distance << " voxels from the surface " << p.far_label_before << " -> "
+                  << p.far_label_after << " (farthest " << p.label_to_surface_before << " -> " << p.label_to_surface_after
+                  << "), surface vertices over it from the label " << p.far_surface_before << " -> " << p.far_surface_after
+                  << "; "
+                  << p.refined_faces << " faces refined, " << p.moved_vertices << " vertex moves kept, "
+                  << p.rejected_moves << " undone\n";
+      }
       if(!output.empty() && method == o.method)
       {
         if(!CGAL::IO::write_OFF(output, surface, CGAL::parameters::stream_precision(17)))

@@ -4,6 +4,7 @@
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 #include <RevisedDelaunay/surface_from_image.h>
 
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
@@ -11,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -279,6 +281,48 @@ TEST(ImageSegmentation, BalloonRecoversEllipsoidVolume)
     ASSERT_EQ(again.point(v), sm.point(v));
 }
 
+// The pull to the label boundary moves a surface that misses two layers of
+// a box of voxels (its label -> surface distance is 2 voxels) onto the box,
+// keeping it closed, manifold and free of self-intersections.
+TEST(ImageSegmentation, PullMovesTheSurfaceOntoTheLabelBoundary)
+{
+  const auto box_image = [](std::size_t i_max) {
+    Voxel_image_3 im;
+    im.name = "'box'";
+    im.dims = {{20, 20, 20}};
+    im.spacing = {{0.6, 0.6, 1.3}};
+    im.origin = {{1, 2, 3}};
+    im.voxel_type = "uint8";
+    im.values.assign(im.size(), 0);
+    for(std::size_t k = 6; k <= 13; ++k)
+      for(std::size_t j = 6; j <= 13; ++j)
+        for(std::size_t i = 6; i <= i_max; ++i)
+          im.values[im.index(i, j, k)] = 1;
+    return im;
+  };
+  const Voxel_image_3 label = box_image(13), shorter = box_image(11);
+  Image_segmentation_options o = label_options(1);
+  Image_segmentation_report r1, r2;
+  const internal::Organ organ = internal::prepare_organ(label, o, r1);
+  const internal::Organ missing = internal::prepare_organ(shorter, o, r2);
+  std::vector<std::string> notices;
+  Surface_mesh_3 sm = internal::iso_surface(missing.volume, notices);
+  const Segmentation_measures before = measure_segmentation(sm, label, o);
+  EXPECT_NEAR(before.label_to_surface, 2.0, 1e-9);
+  const Boundary_pull_report p = internal::pull_to_label_boundary(sm, organ.volume, 1.0, 5, 0.3, 22.0);
+  EXPECT_GT(p.far_label_before, 0u);
+  EXPECT_EQ(p.far_label_after, 0u);
+  EXPECT_GE(p.rounds, 1);
+  const Segmentation_measures after = measure_segmentation(sm, label, o);
+  EXPECT_TRUE(after.closed);
+  EXPECT_TRUE(after.manifold);
+  EXPECT_FALSE(after.self_intersecting);
+  EXPECT_EQ(euler_of(sm), 2);
+  EXPECT_LE(after.label_to_surface, 1.0) << "surface -> label " << after.surface_to_label;
+  EXPECT_LE(after.surface_to_label, 1.0);
+  EXPECT_NEAR(after.volume_error, 0, 0.1);
+}
+
 TEST(ImageSegmentation, MarchingReferenceIsClosedWithTheLabelVolume)
 {
   const std::array<double, 3> axes{{14, 11, 12}};
@@ -348,13 +392,43 @@ TEST(ImageSegmentation, GrayLevelThresholdAndWindow)
   EXPECT_EQ(error_kind([&] { segment_image(im, w); }), Input_error_kind::empty_input);
 }
 
+/// Triangle quality and smoothness of a surface, without the checks of
+/// measure_segmentation() (its self-intersection test is most of its cost
+/// on the 1.2 million triangles of the liver's iso-surface).
+struct Triangle_quality
+{
+  double min_angle = 180, mean_min_angle = 0, below_30 = 0, mean_normal_angle = 0;
+};
+
+Triangle_quality triangle_quality(const Surface_mesh_3& sm)
+{
+  Triangle_quality q;
+  for(auto f : faces(sm))
+  {
+    const double a = internal::smallest_angle(sm, f);
+    q.min_angle = std::min(q.min_angle, a);
+    q.mean_min_angle += a;
+    q.below_30 += a < 30;
+  }
+  q.mean_min_angle /= double(num_faces(sm));
+  q.below_30 /= double(num_faces(sm));
+  for(auto e : edges(sm))
+  {
+    const auto h = halfedge(e, sm);
+    const auto n1 = PMP::compute_face_normal(face(h, sm), sm), n2 = PMP::compute_face_normal(face(opposite(h, sm), sm), sm);
+    q.mean_normal_angle += std::acos(std::max(-1.0, std::min(1.0, n1 * n2))) * 180 / CGAL_PI;
+  }
+  q.mean_normal_angle /= double(num_edges(sm));
+  return q;
+}
+
 // The acceptance criteria of issue 6 on CGAL's liver.inr.gz (label 255).
-// DISABLED, known to fail: the Hausdorff distance is 1.72 voxels (1.5 asked;
-// the farthest label points are one-slice steps and rims that the fit to the
-// label follows only partly; every other check passes), and the test takes
-// over 2 minutes on the shared 2-core machine. Run it with
-// --gtest_also_run_disabled_tests --gtest_filter='*Liver*'
-// (doc/image_segmentation.md gives the measured numbers).
+// DISABLED: built as the tests are, with CGAL's assertions on (-UNDEBUG),
+// the balloon's fit stops about 10 s in on an assertion of CGAL 5.5's
+// isotropic remeshing of a face subset ("is_on_patch_border(end)",
+// remesh_impl.h:1364, in the two-size re-meshing of the fit); in the Release
+// rd_segment (NDEBUG) every criterion is met (doc/image_segmentation.md).
+// Run it with --gtest_also_run_disabled_tests --gtest_filter='*Liver*'.
 TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
 {
   const std::string path = RD_DATA_DIR "/images/liver.inr.gz";
@@ -366,7 +440,8 @@ TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
   Image_segmentation_options o = label_options(255);
   Image_segmentation_report r;
   const Surface_mesh_3 balloon = segment_image(im, o, &r);
-  // sample-capped: the cap keeps the sample spacing well under a voxel
+  // sample-capped: each side is sampled at its vertices, whose spacing on
+  // the label boundary (its triangles are under a voxel) is what matters
   const Segmentation_measures b = measure_segmentation(balloon, im, o, 60000);
   EXPECT_TRUE(b.closed);
   EXPECT_TRUE(b.manifold);
@@ -374,17 +449,22 @@ TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
   EXPECT_EQ(euler_of(balloon), 2);
   EXPECT_LE(std::abs(b.volume_error), 0.03) << b.volume << " vs " << b.label_volume;
   RecordProperty("hausdorff_voxels", std::to_string(b.hausdorff_voxels));
-  EXPECT_LE(b.hausdorff_voxels, 1.5);
+  EXPECT_LE(b.hausdorff_voxels, 1.5) << "surface -> label " << b.surface_to_label << ", label -> surface "
+                                     << b.label_to_surface;
   EXPECT_GE(b.min_angle, 20.0);
+  EXPECT_GT(r.balloon.pull.far_label_before, 0u); // the pull had work to do here
 
-  // the iso-surface reference: only its triangle quality is compared; without
-  // butterfly (interpolating, it keeps the iso-surface's vertices and its
-  // worst triangles' shapes) to keep the test fast: its round quadruples
-  // 1.2 million triangles and checks them for self-intersections twice
-  o.method = "marching";
-  o.butterfly_rounds = 0;
-  const Surface_mesh_3 marching = segment_image(im, o);
-  const Segmentation_measures m = measure_segmentation(marching, im, o, 0);
+  // the iso-surface reference (marching tetrahedra, largest component), as
+  // `method = "marching"` builds it before butterfly (interpolating, butterfly
+  // keeps its vertices and the shapes of its worst triangles)
+  std::vector<std::string> notices;
+  Image_segmentation_report rm;
+  Image_segmentation_options om = o;
+  om.check_topology = false;
+  const internal::Organ organ = internal::prepare_organ(im, om, rm);
+  const Surface_mesh_3 marching = internal::iso_surface(organ.volume, notices);
+  ASSERT_TRUE(CGAL::is_closed(marching));
+  const Triangle_quality m = triangle_quality(marching);
   EXPECT_GT(b.min_angle, m.min_angle);
   EXPECT_GT(b.mean_min_angle, m.mean_min_angle);
   EXPECT_LT(b.below_30, m.below_30);

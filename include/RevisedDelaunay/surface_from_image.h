@@ -241,10 +241,12 @@ inline std::size_t butterfly_without_self_intersection(Surface_mesh_3& sm)
  * `balloon` inflates an icosphere from the seed (paper §3.1); it is genus 0
  * by construction, so an organ that is not is refused. `marching` is the
  * iso-surface at 0.5 of the organ's binary mask (marching tetrahedra). Both
- * are then refined by `butterfly_rounds` of butterfly subdivision and checked
- * by `check_and_prepare_surface()`: the result is closed, manifold, outward
+ * are then refined by `butterfly_rounds` of butterfly subdivision; the balloon
+ * is then pulled onto the label boundary where it is still more than
+ * `balloon.pull_distance` voxels from it (`internal::pull_to_label_boundary()`).
+ * Both are checked by `check_and_prepare_surface()`: the result is closed, manifold, outward
  * oriented and free of self-intersections. Progress goes to `visitor`
- * (stages "organ", "balloon", "butterfly", "check surface").
+ * (stages "organ", "balloon", "butterfly", "pull to label", "check surface").
  * \throws Input_error: `empty_input` (nothing selected), `invalid_parameter`
  * (no or several selections, seed outside the organ or the image, organ not
  * genus 0, unknown method), or the kinds of `check_and_prepare_surface()`.
@@ -262,6 +264,12 @@ Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentatio
   if(options.butterfly_rounds < 0 || options.butterfly_rounds > 4)
     throw Input_error(Input_error_kind::invalid_parameter,
                       "butterfly rounds " + std::to_string(options.butterfly_rounds) + " is out of range [0, 4]");
+  if(options.method == "balloon" && options.balloon.pull_rounds > 0 &&
+     !(options.balloon.pull_distance > 0 && options.balloon.pull_edge_ratio > 0))
+    throw Input_error(Input_error_kind::invalid_parameter,
+                      "the pull to the label boundary needs a positive distance and edge ratio (got " +
+                        std::to_string(options.balloon.pull_distance) + " and " +
+                        std::to_string(options.balloon.pull_edge_ratio) + ")");
   CGAL::Real_timer total;
   total.start();
   CGAL::Real_timer timer;
@@ -321,6 +329,17 @@ Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentatio
     if(options.method == "balloon")
       internal::improve_triangle_shapes(sm, 22.0, 0.5 * edge_length);
     visitor.on_stage_end("butterfly", timer.time());
+  }
+  if(options.method == "balloon" && options.balloon.pull_rounds > 0)
+  {
+    // what the fields' forces left: pull the surface onto the label boundary
+    timer.reset();
+    visitor.on_stage_begin("pull to label");
+    const auto& sp = organ.volume.spacing;
+    r.balloon.pull = internal::pull_to_label_boundary(sm, organ.volume, options.balloon.pull_distance,
+                                                      options.balloon.pull_rounds,
+                                                      options.balloon.pull_edge_ratio * (sp[0] + sp[1] + sp[2]) / 3, 22.0);
+    visitor.on_stage_end("pull to label", timer.time());
   }
   timer.reset();
   visitor.on_stage_begin("check surface");

@@ -8,6 +8,9 @@
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/internal/label_volume.h>
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -15,6 +18,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/tangential_relaxation.h>
 #include <CGAL/Real_timer.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/boost/graph/generators.h>
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/subdivision_method_3.h>
@@ -25,6 +29,7 @@
 #include <cstdint>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -75,6 +80,33 @@ struct Balloon_parameters
   double fine_edge_ratio = 0.5;
   double fine_gap = 1.0;
   double fine_radius = 3.0;
+  /// Last of all, after butterfly subdivision: the pull to the label
+  /// boundary (`pull_to_label_boundary()`). The points of the label boundary
+  /// farther than `pull_distance` voxels from the surface, and the surface's
+  /// vertices farther than that from the label boundary, pull the surface
+  /// toward them, after it has been refined around them to edges of
+  /// `pull_edge_ratio` mean voxel spacings; at most `pull_rounds` rounds, 0
+  /// skips the pull.
+  double pull_distance = 1.0;
+  int pull_rounds = 5;
+  double pull_edge_ratio = 0.5;
+};
+
+/// What the pull to the label boundary did (distances in voxels, each axis
+/// divided by its spacing; "far" means farther than `pull_distance`).
+struct Boundary_pull_report
+{
+  int rounds = 0;                        ///< rounds that refined and moved the surface
+  std::size_t far_label_before = 0;      ///< label-boundary points far from the surface, before ...
+  std::size_t far_label_after = 0;       ///< ... and after
+  std::size_t far_surface_before = 0;    ///< surface vertices far from the label boundary, before ...
+  std::size_t far_surface_after = 0;     ///< ... and after
+  double label_to_surface_before = 0;    ///< largest distance of a label-boundary point to the surface
+  double label_to_surface_after = 0;     ///< (after: over all points if nothing was left far, else near the pulled places)
+  std::size_t refined_faces = 0;         ///< faces re-meshed finer around far points, summed over rounds
+  std::size_t moved_vertices = 0;        ///< vertex moves kept
+  std::size_t rejected_moves = 0;        ///< vertex moves undone to prevent a self-intersection or fold
+  std::size_t rejected_refinements = 0;  ///< local re-meshings undone for the same reason
 };
 
 /// What the balloon did.
@@ -90,6 +122,7 @@ struct Balloon_report
   int fit_iterations = 0;           ///< iterations of the final fit to the label
   double seed[3] = {0, 0, 0};
   double initial_radius = 0;
+  Boundary_pull_report pull;        ///< the last step, after butterfly subdivision
 };
 
 namespace internal {
@@ -111,11 +144,112 @@ inline double smallest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_inde
 }
 
 /*!
+ * Marks in `bad` (by vertex index) the vertices of the faces of `tm` that
+ * intersect a face of `changed`; true if there is any. Only pairs with a
+ * face of `changed` are tested: the rest of `tm` is assumed free of
+ * self-intersections, so this is the whole test after a local change, at the
+ * cost of the changed part (plus one pass over the face boxes).
+ */
+inline bool self_intersections_near(const Surface_mesh_3& tm, const std::vector<Surface_mesh_3::Face_index>& changed,
+                                    std::vector<char>& bad)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  using face_descriptor = Surface_mesh_3::Face_index;
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, face_descriptor>;
+  if(changed.empty())
+    return false;
+  const auto box_of = [&](face_descriptor fd) {
+    CGAL::Bbox_3 b;
+    for(auto v : vertices_around_face(halfedge(fd, tm), tm))
+      b += tm.point(v).bbox();
+    return Box(b, fd);
+  };
+  std::vector<Box> near, all;
+  near.reserve(changed.size());
+  all.reserve(num_faces(tm));
+  for(face_descriptor fd : changed)
+    near.push_back(box_of(fd));
+  for(face_descriptor fd : faces(tm))
+    all.push_back(box_of(fd));
+  std::vector<char> in_range(tm.number_of_faces() + tm.number_of_removed_faces(), 0);
+  std::vector<face_descriptor> range;
+  for(face_descriptor fd : changed)
+    if(!in_range[std::size_t(fd)])
+      in_range[std::size_t(fd)] = 1, range.push_back(fd);
+  CGAL::box_intersection_d(near.begin(), near.end(), all.begin(), all.end(), [&](const Box&, const Box& b) {
+    if(!in_range[std::size_t(b.info())])
+      in_range[std::size_t(b.info())] = 1, range.push_back(b.info());
+  });
+  std::vector<std::pair<face_descriptor, face_descriptor>> pairs;
+  PMP::self_intersections(range, tm, std::back_inserter(pairs));
+  for(const auto& fp : pairs)
+    for(face_descriptor fd : {fp.first, fp.second})
+      for(auto v : vertices_around_face(halfedge(fd, tm), tm))
+        bad[std::size_t(v)] = 1;
+  return !pairs.empty();
+}
+
+/// The corners of a face, sorted (so that a rotation of them compares equal).
+inline std::array<Surface_kernel::Point_3, 3> sorted_corners(const Surface_mesh_3& tm, Surface_mesh_3::Face_index fd)
+{
+  const auto h = halfedge(fd, tm);
+  std::array<Surface_kernel::Point_3, 3> c = {
+    {tm.point(source(h, tm)), tm.point(target(h, tm)), tm.point(target(next(h, tm), tm))}};
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+/*!
+ * A record of every face's corners (a face property, so that it follows the
+ * faces through garbage collection), to tell after a local edit (re-meshing,
+ * collapses, relaxation) which faces are new or moved: those whose corners
+ * differ, new faces having no record.
+ */
+class Face_snapshot
+{
+public:
+  using Corners = std::array<Surface_kernel::Point_3, 3>;
+  explicit Face_snapshot(Surface_mesh_3& tm) : m_tm(tm)
+  {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const Surface_kernel::Point_3 none(nan, nan, nan); // equal to no point
+    m_map = tm.add_property_map<Surface_mesh_3::Face_index, Corners>("f:rd_snapshot", Corners{{none, none, none}}).first;
+    for(auto fd : faces(tm))
+      m_map[fd] = sorted_corners(tm, fd);
+  }
+  Face_snapshot(const Face_snapshot&) = delete;
+  Face_snapshot& operator=(const Face_snapshot&) = delete;
+  ~Face_snapshot() { m_tm.remove_property_map(m_map); }
+
+  /// The faces that are new or whose corners moved since the snapshot.
+  std::vector<Surface_mesh_3::Face_index> changed() const
+  {
+    std::vector<Surface_mesh_3::Face_index> out;
+    for(auto fd : faces(m_tm))
+      if(m_map[fd] != sorted_corners(m_tm, fd))
+        out.push_back(fd);
+    return out;
+  }
+  /// Whether the edit made the surface self-intersect (the surface at the
+  /// snapshot being free of self-intersections).
+  bool self_intersects() const
+  {
+    std::vector<char> bad(m_tm.number_of_vertices() + m_tm.number_of_removed_vertices(), 0);
+    return self_intersections_near(m_tm, changed(), bad);
+  }
+
+private:
+  Surface_mesh_3& m_tm;
+  Surface_mesh_3::Property_map<Surface_mesh_3::Face_index, Corners> m_map;
+};
+
+/*!
  * Improves the triangles of `tm` with an angle under `min_angle` degrees:
  * needles lose their short edge (collapse, edges up to `collapse_length`),
  * caps are flipped (PMP's `remove_almost_degenerate_faces()`), and the
  * vertices of what is left, with their 1-rings, are relaxed in their tangent
- * planes. Undone entirely if it makes the surface self-intersect. Returns the
+ * planes. Undone entirely if it makes the surface self-intersect (tested on
+ * the changed faces: `tm` is free of self-intersections on entry). Returns the
  * number of triangles still under `min_angle`.
  */
 inline std::size_t improve_triangle_shapes(Surface_mesh_3& tm, double min_angle, double collapse_length)
@@ -130,40 +264,80 @@ inline std::size_t improve_triangle_shapes(Surface_mesh_3& tm, double min_angle,
         bad.push_back(fd);
     return bad;
   };
+  tm.collect_garbage();
   std::vector<face_descriptor> bad = bad_faces();
   if(bad.empty())
     return 0;
   const Surface_mesh_3 backup = tm;
-  // a needle: longest / shortest edge over 1 / (2 sin(min_angle / 2)), the
-  // ratio of the isosceles triangle of apex min_angle; a cap: an angle over 120
-  const double needle = 1.0 / (2.0 * std::sin(0.5 * min_angle * CGAL_PI / 180.0));
-  for(int round = 0; round < 4 && !bad.empty(); ++round)
+  bool broken = false;
   {
-    PMP::experimental::remove_almost_degenerate_faces(bad, tm, std::cos(120.0 * CGAL_PI / 180.0), needle,
-                                                      collapse_length);
-    tm.collect_garbage();
-    std::vector<char> mark(num_vertices(tm), 0);
-    for(face_descriptor fd : bad_faces())
-      for(vertex_descriptor v : vertices_around_face(halfedge(fd, tm), tm))
-      {
-        mark[std::size_t(v)] = 1;
-        for(vertex_descriptor w : vertices_around_target(halfedge(v, tm), tm))
-          mark[std::size_t(w)] = 1;
-      }
-    std::vector<vertex_descriptor> relax;
-    for(vertex_descriptor v : vertices(tm))
-      if(mark[std::size_t(v)])
-        relax.push_back(v);
-    if(!relax.empty())
-      PMP::tangential_relaxation(relax, tm, CGAL::parameters::number_of_iterations(3));
-    bad = bad_faces();
+    const Face_snapshot before(tm);
+    // a needle: longest / shortest edge over 1 / (2 sin(min_angle / 2)), the
+    // ratio of the isosceles triangle of apex min_angle; a cap: an angle over 120
+    const double needle = 1.0 / (2.0 * std::sin(0.5 * min_angle * CGAL_PI / 180.0));
+    for(int round = 0; round < 4 && !bad.empty(); ++round)
+    {
+      PMP::experimental::remove_almost_degenerate_faces(bad, tm, std::cos(120.0 * CGAL_PI / 180.0), needle,
+                                                        collapse_length);
+      tm.collect_garbage();
+      std::vector<char> mark(num_vertices(tm), 0);
+      for(face_descriptor fd : bad_faces())
+        for(vertex_descriptor v : vertices_around_face(halfedge(fd, tm), tm))
+        {
+          mark[std::size_t(v)] = 1;
+          for(vertex_descriptor w : vertices_around_target(halfedge(v, tm), tm))
+            mark[std::size_t(w)] = 1;
+        }
+      std::vector<vertex_descriptor> relax;
+      for(vertex_descriptor v : vertices(tm))
+        if(mark[std::size_t(v)])
+          relax.push_back(v);
+      if(!relax.empty())
+        PMP::tangential_relaxation(relax, tm, CGAL::parameters::number_of_iterations(3));
+      bad = bad_faces();
+    }
+    // only the changed faces can intersect: `tm` was free of them on entry
+    broken = before.self_intersects();
   }
-  if(PMP::does_self_intersect(tm) || !CGAL::is_valid_polygon_mesh(tm))
+  if(broken || !CGAL::is_valid_polygon_mesh(tm))
   {
     tm = backup;
     return bad_faces().size();
   }
   return bad.size();
+}
+
+/*!
+ * Grows the face set `in` (by face index) until, around every vertex, its
+ * faces form at most one fan, so that the border of the patch given to
+ * `PMP::isotropic_remeshing()` is not pinched at a vertex (its border walk
+ * assumes it). The complement then has the same property.
+ */
+inline void unpinch_face_set(const Surface_mesh_3& tm, std::vector<char>& in)
+{
+  for(bool changed = true; changed;)
+  {
+    changed = false;
+    for(auto v : vertices(tm))
+    {
+      int runs = 0;
+      bool any = false, all = true;
+      for(auto h : halfedges_around_target(halfedge(v, tm), tm))
+      {
+        const bool a = in[std::size_t(face(h, tm))] != 0;
+        const bool b = in[std::size_t(face(opposite(next(h, tm), tm), tm))] != 0; // the next face around v
+        any = any || a;
+        all = all && a;
+        runs += (a && !b);
+      }
+      if(any && !all && runs > 1)
+      {
+        for(auto fd : faces_around_target(halfedge(v, tm), tm))
+          in[std::size_t(fd)] = 1;
+        changed = true;
+      }
+    }
+  }
 }
 
 /*!
@@ -455,6 +629,500 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Field_sampler* fit,
   if(adaptive)
     improve_triangle_shapes(tm, 25.0, target_length);
   return tm;
+}
+
+
+/// The faces of a surface in voxel units, as an AABB tree for distance
+/// queries (all of them, or those that a filter keeps).
+struct Voxel_surface_tree
+{
+  using K = Surface_kernel;
+  using Triangle = K::Triangle_3;
+  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  std::vector<Triangle> soup;
+  std::vector<Surface_mesh_3::Face_index> face;
+  Tree tree;
+  double longest_edge = 0; ///< of the faces kept
+
+  template <class ToVoxel, class Keep>
+  void build(const Surface_mesh_3& tm, const ToVoxel& to_voxel, const Keep& keep)
+  {
+    soup.clear();
+    face.clear();
+    double l2 = 0;
+    for(auto fd : faces(tm))
+    {
+      const auto h = halfedge(fd, tm);
+      const Triangle t(to_voxel(tm.point(source(h, tm))), to_voxel(tm.point(target(h, tm))),
+                       to_voxel(tm.point(target(next(h, tm), tm))));
+      if(!keep(t))
+        continue;
+      for(int i = 0; i < 3; ++i)
+        l2 = std::max(l2, CGAL::squared_distance(t[i], t[(i + 1) % 3]));
+      soup.push_back(t);
+      face.push_back(fd);
+    }
+    longest_edge = std::sqrt(l2);
+    tree.clear();
+    tree.insert(soup.cbegin(), soup.cend());
+    if(!soup.empty())
+      tree.accelerate_distance_queries();
+  }
+  Surface_mesh_3::Face_index face_of(std::vector<Triangle>::const_iterator it) const
+  {
+    return face[std::size_t(it - soup.cbegin())];
+  }
+};
+
+/*!
+ * \brief The pull to the label boundary: the last step of the balloon, after
+ * butterfly subdivision, for what the fields' forces leave (one-slice steps
+ * that the front approaches as a chamfer, rims thinner than its triangles).
+ *
+ * The label boundary is the marching iso-surface of `v` (through the
+ * midpoints between inside and outside voxel centres); distances are in
+ * voxels (each axis divided by its spacing). Each round:
+ * 1. finds the label-boundary points (the iso-surface's vertices) farther
+ *    than `distance` from the surface, the far points, and the surface's
+ *    vertices farther than it from the label boundary, the far vertices;
+ * 2. re-meshes the faces within two voxels of them (of a far point's closest
+ *    surface point) to edges of `fine_length` (world units) so that the
+ *    surface can bend there; undone if it self-intersects;
+ * 3. moves the surface toward them, in three steps: a far point q at
+ *    distance d from its closest surface point c asks for the displacement
+ *    (q - c)(1 - distance / (2 d)) at c (q ends at half the pull distance),
+ *    a far vertex likewise toward its closest label-boundary point; the
+ *    vertices within max(1.5, 2 |displacement|) voxels (at most 2) take it
+ *    with a smooth fall-off, averaged over the requests that reach them.
+ *    Moves that fold a triangle or make the surface self-intersect are undone
+ *    for the vertices involved and their 1-rings (`self_intersections_near()`)
+ *    and the test repeats: every accepted state is free of self-intersections;
+ * 4. improves the triangles under `min_angle` (`improve_triangle_shapes()`).
+ * It stops when nothing is far, or after `rounds` rounds. The first search
+ * tests every label-boundary point and surface vertex; those after the moves
+ * of a round, the label points that were then within half `distance` of
+ * being far and the vertices, both within 2.5 voxels of a place that was
+ * pulled (where the surface changed); when they find nothing, a search of
+ * everything confirms it, so that the counts after are over everything then.
+ */
+inline Boundary_pull_report pull_to_label_boundary(Surface_mesh_3& tm, const Label_volume& v, double distance,
+                                                   int rounds, double fine_length, double min_angle)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  using K = Surface_kernel;
+  using Point = K::Point_3;
+  using Vector = K::Vector_3;
+  using Triangle = K::Triangle_3;
+  using vertex_descriptor = Surface_mesh_3::Vertex_index;
+  using face_descriptor = Surface_mesh_3::Face_index;
+  Boundary_pull_report report;
+  tm.collect_garbage();
+  if(rounds <= 0 || v.count == 0 || is_empty(tm))
+    return report;
+
+  // Voxel units: voxel centre (i, j, k) of the crop is the point (i, j, k).
+  const auto to_voxel = [&](const Point& p) {
+    return Point((p.x() - v.origin[0]) / v.spacing[0], (p.y() - v.origin[1]) / v.spacing[1],
+                 (p.z() - v.origin[2]) / v.spacing[2]);
+  };
+  const auto to_world = [&](const Vector& d) {
+    return Vector(d.x() * v.spacing[0], d.y() * v.spacing[1], d.z() * v.spacing[2]);
+  };
+  std::vector<Volume_kernel::Point_3> boundary_points;
+  std::vector<std::array<std::size_t, 3>> boundary_triangles;
+  marching_tetrahedra(v, boundary_points, boundary_triangles);
+  std::vector<Point> label_points;
+  label_points.reserve(boundary_points.size());
+  for(const auto& p : boundary_points)
+    label_points.push_back(to_voxel(p));
+  // Whether a point is within `distance` of the label boundary, by an upper
+  // bound of its distance: the midpoints of the mixed axis edges of voxel
+  // centres are on the boundary (every cube edge is an edge of the 5-tet
+  // split of marching_tetrahedra()); those of its cell first, then of the
+  // 4 x 4 x 4 centres around it. False: do not know.
+  const auto near_label = [&](const Point& u) {
+    long i0[3];
+    for(int a = 0; a < 3; ++a)
+      i0[a] = long(std::floor(u[a]));
+    const double d2 = distance * distance;
+    const auto mixed_edge_near = [&](long i, long j, long k, int a) {
+      long q[3] = {i, j, k};
+      if(!v.inside(q[0], q[1], q[2]) == !v.inside(q[0] + (a == 0), q[1] + (a == 1), q[2] + (a == 2)))
+        return false;
+      double m[3] = {double(i), double(j), double(k)};
+      m[a] += 0.5;
+      return (u[0] - m[0]) * (u[0] - m[0]) + (u[1] - m[1]) * (u[1] - m[1]) + (u[2] - m[2]) * (u[2] - m[2]) <= d2;
+    };
+    for(int a = 0; a < 3; ++a)
+      for(int c = 0; c < 4; ++c)
+      {
+        long p[3] = {i0[0], i0[1], i0[2]};
+        p[(a + 1) % 3] += c & 1;
+        p[(a + 2) % 3] += c >> 1;
+        if(mixed_edge_near(p[0], p[1], p[2], a))
+          return true;
+      }
+    for(long k = i0[2] - 1; k <= i0[2] + 2; ++k)
+      for(long j = i0[1] - 1; j <= i0[1] + 2; ++j)
+        for(long i = i0[0] - 1; i <= i0[0] + 2; ++i)
+          for(int a = 0; a < 3; ++a)
+            if(mixed_edge_near(i, j, k, a))
+              return true;
+    return false;
+  };
+
+  // Where the surface was pulled, on the voxel grid of the crop: 2 within
+  // `inner` voxels (max norm) of a pulled place (searched again), 1 within
+  // `outer` (in the local tree).
+  const double inner = 2.5, outer = 5.5;
+  std::vector<std::uint8_t> pulled(v.size(), 0);
+  const auto pulled_at = [&](const Point& u) {
+    long i[3];
+    for(int a = 0; a < 3; ++a)
+    {
+      i[a] = long(std::floor(u[a] + 0.5));
+      if(i[a] < 0 || i[a] >= v.n[a])
+        return 0;
+    }
+    return int(pulled[std::size_t(v.id(i[0], i[1], i[2]))]);
+  };
+  const auto mark_pulled = [&](const Point& c) {
+    long lo[3], hi[3];
+    for(int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::max(0L, long(std::ceil(c[a] - outer)));
+      hi[a] = std::min(v.n[a] - 1, long(std::floor(c[a] + outer)));
+    }
+    for(long k = lo[2]; k <= hi[2]; ++k)
+      for(long j = lo[1]; j <= hi[1]; ++j)
+        for(long i = lo[0]; i <= hi[0]; ++i)
+        {
+          std::uint8_t& g = pulled[std::size_t(v.id(i, j, k))];
+          const double dm =
+            std::max({std::abs(double(i) - c[0]), std::abs(double(j) - c[1]), std::abs(double(k) - c[2])});
+          g = std::max(g, std::uint8_t(dm <= inner ? 2 : 1));
+        }
+  };
+
+  // A request: move the surface at `at` (voxel units) by `by`, spreading
+  // from the vertices of `from`.
+  struct Request
+  {
+    Point at;
+    Vector by;
+    face_descriptor from;
+  };
+  const double goal = 0.5 * distance; // where a far element should end
+  std::vector<std::size_t> candidates; // label points worth testing again
+  Voxel_surface_tree local, whole;
+  bool whole_valid = false;
+  std::size_t far_label = 0, far_surface = 0;
+  double worst_label = 0;
+  // Searches the far points and vertices: everywhere (`all`), or near the
+  // pulled places; `local` then holds the faces there.
+  const auto find_far = [&](bool all) {
+    std::vector<Request> requests;
+    far_label = far_surface = 0;
+    worst_label = 0;
+    whole_valid = false;
+    if(all)
+      local.build(tm, to_voxel, [](const Triangle&) { return true; });
+    else
+      local.build(tm, to_voxel, [&](const Triangle& t) { return pulled_at(t[0]) || pulled_at(t[1]) || pulled_at(t[2]); });
+    // a point within `inner` of a pulled place is at least `sure` from the
+    // faces left out of `local`
+    const double sure = outer - inner - local.longest_edge;
+    const auto closest = [&](const Point& q) {
+      if(!local.soup.empty())
+      {
+        const auto cp = local.tree.closest_point_and_primitive(q);
+        if(all || (sure > 0 && CGAL::squared_distance(q, cp.first) <= sure * sure))
+          return std::make_pair(cp.first, local.face_of(cp.second));
+      }
+      if(!whole_valid)
+      {
+        whole.build(tm, to_voxel, [](const Triangle&) { return true; });
+        whole_valid = true;
+      }
+      const auto cp = whole.tree.closest_point_and_primitive(q);
+      return std::make_pair(cp.first, whole.face_of(cp.second));
+    };
+    if(all)
+    {
+      candidates.resize(label_points.size());
+      for(std::size_t i = 0; i < label_points.size(); ++i)
+        candidates[i] = i;
+    }
+    std::vector<std::size_t> kept;
+    for(std::size_t i : candidates)
+    {
+      const Point& q = label_points[i];
+      if(!all && pulled_at(q) != 2)
+      {
+        kept.push_back(i); // not tested: unchanged there
+        continue;
+      }
+      const auto cp = closest(q);
+      const double d = std::sqrt(CGAL::squared_distance(q, cp.first));
+      worst_label = std::max(worst_label, d);
+      if(d > goal)
+        kept.push_back(i);
+      if(d > distance)
+      {
+        ++far_label;
+        requests.push_back({cp.first, (q - cp.first) * (1 - goal / d), cp.second});
+      }
+    }
+    candidates.swap(kept);
+    std::vector<vertex_descriptor> unsure;
+    for(vertex_descriptor w : vertices(tm))
+      if((all || pulled_at(to_voxel(tm.point(w))) == 2) && !near_label(to_voxel(tm.point(w))))
+        unsure.push_back(w);
+    if(!unsure.empty())
+    {
+      // the label boundary's triangles with a vertex within `reach` voxels
+      // (max norm) of an unsure vertex; an answer nearer than reach - 1 (a
+      // triangle spans less than a voxel) is the true one, a farther one is
+      // far anyway and still a point of the boundary to aim at
+      const double reach = distance + 2;
+      std::vector<std::uint8_t> near(v.size(), 0);
+      for(vertex_descriptor w : unsure)
+      {
+        const Point c = to_voxel(tm.point(w));
+        long lo[3], hi[3];
+        for(int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::max(0L, long(std::ceil(c[a] - reach)));
+          hi[a] = std::min(v.n[a] - 1, long(std::floor(c[a] + reach)));
+        }
+        for(long k = lo[2]; k <= hi[2]; ++k)
+          for(long j = lo[1]; j <= hi[1]; ++j)
+            for(long i = lo[0]; i <= hi[0]; ++i)
+              near[std::size_t(v.id(i, j, k))] = 1;
+      }
+      const auto near_at = [&](const Point& u) {
+        for(int a = 0; a < 3; ++a)
+          if(u[a] < 0 || u[a] > double(v.n[a] - 1))
+            return false;
+        return near[std::size_t(v.id(long(u[0]), long(u[1]), long(u[2])))] != 0; // the cell's first corner
+      };
+      std::vector<Triangle> label_soup;
+      for(const auto& t : boundary_triangles)
+        if(near_at(label_points[t[0]]) || near_at(label_points[t[1]]) || near_at(label_points[t[2]]))
+        {
+          const Triangle tr(label_points[t[0]], label_points[t[1]], label_points[t[2]]);
+          if(!tr.is_degenerate())
+            label_soup.push_back(tr);
+        }
+      if(!label_soup.empty())
+      {
+        Voxel_surface_tree::Tree label_tree(label_soup.cbegin(), label_soup.cend());
+        label_tree.accelerate_distance_queries();
+        for(vertex_descriptor w : unsure)
+        {
+          const Point p = to_voxel(tm.point(w));
+          const Point c = label_tree.closest_point(p);
+          const double d = std::sqrt(CGAL::squared_distance(p, c));
+          if(d > distance)
+          {
+            ++far_surface;
+            requests.push_back({p, (c - p) * (1 - goal / d), face(halfedge(w, tm), tm)});
+          }
+        }
+      }
+    }
+    return requests;
+  };
+
+  // Moves the surface as the requests ask; returns the vertex moves kept.
+  const auto move = [&](const std::vector<Request>& requests) {
+    const std::size_t nv = num_vertices(tm);
+    std::vector<Vector> sum(nv, CGAL::NULL_VECTOR);
+    std::vector<double> weight(nv, 0), top(nv, 0);
+    std::vector<std::size_t> stamp(nv, 0);
+    std::vector<vertex_descriptor> touched, front;
+    std::size_t visit = 0;
+    for(const Request& r : requests)
+    {
+      const double radius = std::min(2.0, std::max(1.5, 2 * std::sqrt(r.by.squared_length())));
+      ++visit;
+      front.clear();
+      for(vertex_descriptor w : vertices_around_face(halfedge(r.from, tm), tm))
+        stamp[std::size_t(w)] = visit, front.push_back(w);
+      // breadth first over the vertices within `radius` of r.at
+      for(std::size_t k = 0; k < front.size(); ++k)
+      {
+        const vertex_descriptor w = front[k];
+        const double t = std::sqrt(CGAL::squared_distance(to_voxel(tm.point(w)), r.at)) / radius;
+        if(t >= 1 && k >= 3)
+          continue;
+        const double wt = t < 1 ? (1 - t * t) * (1 - t * t) : 0;
+        if(wt > 0)
+        {
+          if(weight[std::size_t(w)] == 0)
+            touched.push_back(w);
+          sum[std::size_t(w)] = sum[std::size_t(w)] + wt * r.by;
+          weight[std::size_t(w)] += wt;
+          top[std::size_t(w)] = std::max(top[std::size_t(w)], wt);
+        }
+        for(vertex_descriptor u : vertices_around_target(halfedge(w, tm), tm))
+          if(stamp[std::size_t(u)] != visit)
+            stamp[std::size_t(u)] = visit, front.push_back(u);
+      }
+    }
+    if(touched.empty())
+      return std::size_t(0);
+    const auto normal = [&](face_descriptor fd) {
+      const auto h = halfedge(fd, tm);
+      const Point& a = tm.point(source(h, tm));
+      return CGAL::cross_product(tm.point(target(h, tm)) - a, tm.point(target(next(h, tm), tm)) - a);
+    };
+    std::vector<Vector> before(num_faces(tm), CGAL::NULL_VECTOR);
+    std::vector<char> face_mark(num_faces(tm), 0);
+    std::vector<face_descriptor> moved_faces;
+    std::vector<Point> old_position(nv);
+    for(vertex_descriptor w : touched)
+    {
+      for(face_descriptor fd : faces_around_target(halfedge(w, tm), tm))
+        if(!face_mark[std::size_t(fd)])
+        {
+          face_mark[std::size_t(fd)] = 1;
+          moved_faces.push_back(fd);
+          before[std::size_t(fd)] = normal(fd);
+        }
+      const std::size_t i = std::size_t(w);
+      old_position[i] = tm.point(w);
+      tm.point(w) = tm.point(w) + to_world(sum[i] * (top[i] / weight[i]));
+    }
+    const auto moved = [&](vertex_descriptor w) {
+      return weight[std::size_t(w)] > 0 && tm.point(w) != old_position[std::size_t(w)];
+    };
+    std::vector<char> bad(nv, 0);
+    std::size_t kept = touched.size();
+    for(int round = 0; round < 6; ++round)
+    {
+      std::fill(bad.begin(), bad.end(), 0);
+      std::vector<face_descriptor> live; // the faces with a moved vertex
+      bool any = false;
+      for(face_descriptor fd : moved_faces)
+      {
+        bool m = false;
+        for(vertex_descriptor w : vertices_around_face(halfedge(fd, tm), tm))
+          m = m || moved(w);
+        if(!m)
+          continue;
+        live.push_back(fd);
+        if(normal(fd) * before[std::size_t(fd)] <= 0) // folded
+        {
+          any = true;
+          for(vertex_descriptor w : vertices_around_face(halfedge(fd, tm), tm))
+            bad[std::size_t(w)] = 1;
+        }
+      }
+      if(!any)
+        any = self_intersections_near(tm, live, bad);
+      if(!any)
+        break;
+      // undo the offending vertices and their 1-rings (all of them at the end)
+      std::vector<char> ring = bad;
+      for(vertex_descriptor w : touched)
+        if(bad[std::size_t(w)])
+          for(vertex_descriptor u : vertices_around_target(halfedge(w, tm), tm))
+            ring[std::size_t(u)] = 1;
+      for(vertex_descriptor w : touched)
+        if((ring[std::size_t(w)] || round == 5) && moved(w))
+        {
+          tm.point(w) = old_position[std::size_t(w)];
+          ++report.rejected_moves;
+          --kept;
+        }
+    }
+    return kept;
+  };
+
+  std::vector<Request> requests = find_far(true);
+  report.far_label_before = far_label;
+  report.far_surface_before = far_surface;
+  report.label_to_surface_before = worst_label;
+  // rounds while something is far; once the local searches find nothing,
+  // one search everywhere confirms it (or gives the next round its work)
+  bool confirmed = true;
+  for(int round = 0;; ++round)
+  {
+    if(requests.empty() && !confirmed)
+    {
+      requests = find_far(true);
+      confirmed = true;
+    }
+    if(requests.empty() || round == rounds)
+      break;
+    confirmed = false;
+    ++report.rounds;
+    // 1. finer triangles around the far elements
+    std::vector<char> mark(num_faces(tm), 0);
+    std::vector<face_descriptor> region;
+    std::vector<std::vector<Triangle>::const_iterator> hits;
+    for(const Request& r : requests)
+    {
+      mark_pulled(r.at);
+      const double h = 2.0;
+      hits.clear();
+      local.tree.all_intersected_primitives(
+        CGAL::Bbox_3(r.at.x() - h, r.at.y() - h, r.at.z() - h, r.at.x() + h, r.at.y() + h, r.at.z() + h),
+        std::back_inserter(hits));
+      for(const auto& it : hits)
+        mark[std::size_t(local.face_of(it))] = 1;
+    }
+    unpinch_face_set(tm, mark);
+    for(face_descriptor fd : faces(tm))
+      if(mark[std::size_t(fd)])
+        region.push_back(fd);
+    {
+      const Surface_mesh_3 backup = tm;
+      bool broken = false;
+      {
+        const Face_snapshot before(tm);
+        // split, collapse, flip; the remesher's relaxation would visit every
+        // vertex of the surface, so the patch is relaxed here instead
+        PMP::isotropic_remeshing(region, fine_length, tm,
+                                 CGAL::parameters::number_of_iterations(2).number_of_relaxation_steps(0));
+        tm.collect_garbage();
+        const std::vector<face_descriptor> patch = before.changed();
+        std::vector<char> in_patch(num_vertices(tm), 0);
+        std::vector<vertex_descriptor> relax;
+        for(face_descriptor fd : patch)
+          for(vertex_descriptor w : vertices_around_face(halfedge(fd, tm), tm))
+            if(!in_patch[std::size_t(w)])
+              in_patch[std::size_t(w)] = 1, relax.push_back(w);
+        PMP::tangential_relaxation(relax, tm, CGAL::parameters::number_of_iterations(3));
+        broken = before.self_intersects();
+      }
+      if(broken)
+      {
+        tm = backup;
+        ++report.rejected_refinements;
+      }
+      else
+        report.refined_faces += region.size();
+    }
+    // 2. the moves, re-aimed after each step
+    for(int step = 0; step < 3; ++step)
+    {
+      requests = find_far(false);
+      if(requests.empty())
+        break;
+      report.moved_vertices += move(requests);
+    }
+    // 3. the triangles the moves made poor
+    improve_triangle_shapes(tm, min_angle, fine_length);
+    tm.collect_garbage();
+    requests = find_far(false);
+  }
+  report.far_label_after = far_label;
+  report.far_surface_after = far_surface;
+  report.label_to_surface_after = worst_label;
+  return report;
 }
 
 } // namespace internal

@@ -199,14 +199,12 @@ inline double one_sided(const std::vector<Hausdorff_kernel::Point_3>& samples,
   Tree tree(proper.cbegin(), proper.cend());
   tree.accelerate_distance_queries();
   double d2 = 0;
-  // Start each query from the previous closest point: neighbouring samples
-  // have neighbouring answers, which prunes the tree traversal early.
-  auto hint = tree.closest_point_and_primitive(samples.front());
+  // No hint from the previous sample: the samples come in coordinate order,
+  // so consecutive ones are often far apart, and a far hint makes the
+  // traversal slower (30x on the liver) than the tree's own nearest-point
+  // hint (accelerate_distance_queries).
   for(const auto& p : samples)
-  {
-    hint = tree.closest_point_and_primitive(p, hint);
-    d2 = std::max(d2, CGAL::to_double(CGAL::squared_distance(p, hint.first)));
-  }
+    d2 = std::max(d2, CGAL::to_double(CGAL::squared_distance(p, tree.closest_point(p))));
   return std::sqrt(d2);
 }
 
