@@ -66,27 +66,25 @@ Mesh random_points_mesh(std::size_t n, unsigned seed)
   return dt.to_mesh(false);
 }
 
-/// Boundary facets as cyclic vertex triples rotated to start at their
-/// smallest vertex (keeps the orientation), with their input facet tags.
-std::map<std::array<Index, 3>, Index> boundary_set(const Mesh& m)
+/// Boundary facets as cyclic triples of points rotated to start at their
+/// smallest point (keeps the orientation), with their input facet tags.
+/// Points, not indices: a collapse renumbers the vertices after it.
+using Point_triple = std::array<std::array<double, 3>, 3>;
+std::map<Point_triple, Index> boundary_set(const Mesh& m)
 {
-  std::map<std::array<Index, 3>, Index> s;
+  std::map<Point_triple, Index> s;
   for(const Boundary_facet& f : m.boundary)
   {
-    std::array<Index, 3> t = f.vertices;
+    Point_triple t;
+    for(int j = 0; j < 3; ++j)
+    {
+      const Point& p = m.points[f.vertices[j]];
+      t[j] = {p.x(), p.y(), p.z()};
+    }
     std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
     s.emplace(t, f.input_facet);
   }
   return s;
-}
-
-std::vector<bool> boundary_vertices(const Mesh& m)
-{
-  std::vector<bool> on(m.points.size(), false);
-  for(const Boundary_facet& f : m.boundary)
-    for(Index v : f.vertices)
-      on[v] = true;
-  return on;
 }
 
 double total_volume(const Mesh& m)
@@ -113,7 +111,6 @@ Sliver_elimination_report check_elimination(Mesh& m, const Sliver_options& o = {
   EXPECT_TRUE(check_validity(m).is_valid());
   const Mesh before = m;
   const auto bset = boundary_set(before);
-  const auto on_boundary = boundary_vertices(before);
   const double volume = total_volume(before);
 
   const Sliver_elimination_report r = eliminate_slivers_3(m, o);
@@ -122,25 +119,22 @@ Sliver_elimination_report check_elimination(Mesh& m, const Sliver_options& o = {
   const Mesh_validity v = check_validity(m);
   EXPECT_TRUE(v.is_valid()) << "inverted " << v.inverted_cells << " flat " << v.flat_cells << " stale "
                             << v.stale_adjacency << " nonconforming " << v.non_conforming_facets;
-  EXPECT_EQ(boundary_set(m), bset); // same oriented triples, same tags
-  // Steiner points are only appended, one per reported insertion, and never
-  // on the boundary (its triples are unchanged, above).
-  EXPECT_EQ(m.points.size(), before.points.size() + r.steiner_points);
-  for(Index p = 0; p < before.points.size(); ++p)
-  {
-    if(on_boundary[p])
-    {
-      EXPECT_TRUE(m.points[p] == before.points[p]) << "boundary vertex " << p << " moved";
-    }
-  }
+  EXPECT_EQ(boundary_set(m), bset); // same oriented triples of the same points, same tags
+  // Steiner points are appended, one per reported insertion, never on the
+  // boundary (its triples are unchanged, above); collapsed vertices are
+  // dropped, the others keep their order.
+  EXPECT_EQ(m.points.size() + r.collapses, before.points.size() + r.steiner_points);
+  EXPECT_EQ(check_validity(m).unused_vertices, 0u);
   EXPECT_NEAR(total_volume(m), volume, 1e-12 * std::abs(volume));
   EXPECT_EQ(m.input_vertex.size(), m.points.size());
-  if(m.input_vertex.size() == m.points.size() && m.points.size() >= before.points.size())
-  {
-    EXPECT_TRUE(std::equal(before.input_vertex.begin(), before.input_vertex.end(), m.input_vertex.begin()));
-    for(std::size_t p = before.points.size(); p < m.points.size(); ++p)
-      EXPECT_EQ(m.input_vertex[p], no_index);
-  }
+  auto input_ids = [](const Mesh& x) {
+    std::vector<Index> ids;
+    for(Index t : x.input_vertex)
+      if(t != no_index)
+        ids.push_back(t);
+    return ids;
+  };
+  EXPECT_EQ(input_ids(m), input_ids(before)); // input vertices are boundary ones: all kept, in order
 
   // The report agrees with a direct count.
   EXPECT_EQ(r.below_5_before, count_below(before, 5));
@@ -288,6 +282,35 @@ TEST(SliverMoves, InteriorVertexOfAFlatStarIsMoved)
   EXPECT_TRUE(p.points[6] == pts[6]);
   const std::vector<bool> wrong(3, false);
   EXPECT_THROW(eliminate_slivers_3(p, o, &wrong), Input_error);
+}
+
+TEST(SliverCollapses, FreeVertexNextToAFaceIsCollapsed)
+{
+  // A tet split at a free vertex almost on one of its faces: three of the
+  // four cells are flat. With moves and Steiner points off, only a collapse
+  // of the free vertex onto a corner can help; it gives the tet back.
+  std::vector<Point> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.3, 0.3, 0.002}};
+  std::vector<Mesh::Cell> cells = {{1, 2, 3, 4}, {0, 3, 2, 4}, {0, 1, 3, 4}, {0, 2, 1, 4}};
+  Mesh m = make_mesh(pts, cells);
+  Sliver_options o;
+  o.flips = o.smoothing = o.perturbation = o.steiner_points = false;
+  const double before = min_dihedral_deg(m);
+  ASSERT_LT(before, 1.0);
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.collapses, 1u);
+  EXPECT_EQ(m.points.size(), 4u);
+  EXPECT_EQ(m.cells.size(), 1u);
+  EXPECT_GT(min_dihedral_deg(m), 50.0);
+
+  // Off, or the vertex protected: nothing changes.
+  Mesh p = make_mesh(pts, cells);
+  o.collapses = false;
+  EXPECT_EQ(eliminate_slivers_3(p, o).collapses, 0u);
+  EXPECT_EQ(p.points.size(), 5u);
+  o.collapses = true;
+  const std::vector<bool> all(p.points.size(), true);
+  EXPECT_EQ(eliminate_slivers_3(p, o, &all).collapses, 0u);
+  EXPECT_EQ(p.cells.size(), 4u);
 }
 
 // --- Delaunay meshes -------------------------------------------------------------

@@ -53,6 +53,9 @@ struct Sliver_options
   /// Interior Steiner points for the slivers that flips and moves cannot fix
   /// (their vertices on the boundary); never on the boundary itself.
   bool steiner_points = true;
+  /// Free vertices that are no input point (`input_vertex` no_index)
+  /// collapsed onto a neighbour when that beats moving them.
+  bool collapses = true;
   unsigned seed = 0;
 };
 
@@ -69,6 +72,7 @@ struct Sliver_elimination_report
   std::size_t marked_before = 0, marked_after = 0;
   std::size_t flips_23 = 0, flips_32 = 0, flips_44 = 0, vertex_moves = 0, passes = 0;
   std::size_t steiner_points = 0; ///< interior points inserted
+  std::size_t collapses = 0;      ///< free vertices removed by an edge collapse
   double seconds = 0;
   Mesh_status status = Mesh_status::success;
 };
@@ -107,11 +111,29 @@ public:
     Sliver_workspace_3<GT> ws(m_mesh);
     m_dirty.assign(ws.capacity(), 1);
     bool cancelled = false;
+    // The edge-SD criterion (flips only) in the first pass and the last; the
+    // passes between work on the angles alone. Most tets of a thin organ
+    // are marked by the SD, few of them improve, and retrying them after
+    // every change nearby took 40% of the time (femur) for no better angle.
+    m_use_sd = true;
     for(int pass = 0; pass < m_options.max_passes && !cancelled; ++pass)
     {
       ++r.passes;
-      if(run_pass(ws, r, cancelled) == 0)
+      const bool last = pass + 1 == m_options.max_passes;
+      if(last && !m_use_sd)
+      {
+        m_use_sd = true;
+        m_dirty.assign(ws.capacity(), 1);
+      }
+      const std::size_t changes = run_pass(ws, r, cancelled);
+      if(changes == 0 && m_use_sd)
         break;
+      if(changes == 0 || pass == 0)
+      {
+        // Angles settled (or the first pass done): on to the other phase.
+        m_use_sd = changes == 0;
+        m_dirty.assign(ws.capacity(), 1);
+      }
     }
     ws.finish();
     summarize(r.min_dihedral_after, r.below_5_after, r.below_10_after, r.marked_after);
@@ -124,7 +146,7 @@ public:
 private:
   bool marked(const Sliver_workspace_3<GT>& ws, Index c) const
   {
-    return ws.min_dihedral(c) < m_min_dihedral || !(ws.edge_sd(c) <= m_options.edge_sd_threshold);
+    return ws.min_dihedral(c) < m_min_dihedral || (m_use_sd && !(ws.edge_sd(c) <= m_options.edge_sd_threshold));
   }
 
   bool movable(const Sliver_workspace_3<GT>& ws, Index v) const
@@ -292,6 +314,87 @@ private:
   }
 
   /*!
+   * Removes a free vertex of `c` by collapsing it onto a neighbour w: its
+   * star is replaced by the cone from w over the star's faces that do not
+   * hold w. A badly placed free vertex (a Steiner point between two close
+   * sheets of the surface, say) is often better gone than moved. Kept only
+   * when every new cell is positive (exact), which makes the cone a valid
+   * filling of the star, and the star's worst angle rises.
+   */
+  bool try_collapse(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r)
+  {
+    const auto& mesh = ws.mesh();
+    const auto t = mesh.cells[c];
+    for(Index v : t)
+    {
+      // An input point is never removed, even where it may move.
+      if(!movable(ws, v) || (v < mesh.input_vertex.size() && mesh.input_vertex[v] != no_index))
+        continue;
+      vertex_star(ws, v, m_star);
+      double old_worst = 10;
+      std::vector<Index> ring;
+      for(Index k : m_star)
+      {
+        old_worst = std::min(old_worst, ws.min_dihedral(k));
+        for(Index w : mesh.cells[k])
+          if(w != v)
+            ring.push_back(w);
+      }
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      double best = old_worst + m_move.min_gain;
+      Index best_w = no_index;
+      for(Index w : ring)
+      {
+        double worst = 10;
+        for(Index k : m_star)
+        {
+          auto u = mesh.cells[k];
+          if(std::find(u.begin(), u.end(), w) != u.end())
+            continue; // flattened onto edge (v, w): gone
+          for(Index& x : u)
+            if(x == v)
+              x = w;
+          const auto &p0 = mesh.points[u[0]], &p1 = mesh.points[u[1]], &p2 = mesh.points[u[2]],
+                     &p3 = mesh.points[u[3]];
+          if(!ws.positive(p0, p1, p2, p3))
+          {
+            worst = -1;
+            break;
+          }
+          worst = std::min(worst, tet_quality(p0, p1, p2, p3).min_dihedral);
+          if(worst <= best)
+            break;
+        }
+        if(worst > best)
+        {
+          best = worst;
+          best_w = w;
+        }
+      }
+      if(best_w == no_index)
+        continue;
+      m_new_cells.clear();
+      for(Index k : m_star)
+      {
+        auto u = mesh.cells[k];
+        if(std::find(u.begin(), u.end(), best_w) != u.end())
+          continue;
+        for(Index& x : u)
+          if(x == v)
+            x = best_w;
+        m_new_cells.push_back(u);
+      }
+      ws.replace(m_star.data(), int(m_star.size()), m_new_cells.data(), int(m_new_cells.size()), m_slots);
+      ws.remove_vertex(v);
+      ++r.collapses;
+      touch_after_flip(q, ws);
+      return true;
+    }
+    return false;
+  }
+
+  /*!
    * A sliver that flips and moves cannot fix (its vertices fixed, on the
    * boundary mostly) is cut out by an interior Steiner point: its
    * circumcentre, or a point off one of its boundary faces, inserted
@@ -373,25 +476,114 @@ private:
           old_min = worst_old;
         }
       }
-    if(best < 0)
+    if(best < 0 && !place_in_kernel(ws, c, candidates, best, best_point, best_cavity))
       return false;
     (void)old_min;
     const Index v = ws.add_vertex(Point_3(best_point[0], best_point[1], best_point[2]));
     m_move_tries.push_back(0);
     m_new_cells.clear();
-    for(Index o : best_cavity)
-      for(int i = 0; i < 4; ++i)
-      {
-        const Index n = mesh.neighbors[o][i];
-        if(n != no_index && std::find(best_cavity.begin(), best_cavity.end(), n) != best_cavity.end())
-          continue;
-        const auto& u = mesh.cells[o];
-        m_new_cells.push_back({u[outward_facet[i][1]], u[outward_facet[i][0]], u[outward_facet[i][2]], v});
-      }
+    for(const auto& f : cavity_faces(mesh, best_cavity))
+      m_new_cells.push_back({f[0], f[1], f[2], v});
     ws.replace(best_cavity.data(), int(best_cavity.size()), m_new_cells.data(), int(m_new_cells.size()), m_slots);
     ++r.steiner_points;
     touch_after_flip(q, ws);
     return true;
+  }
+
+  /// The faces of the cavity's boundary, each seen positively from inside
+  /// (a point p inside makes (f[0], f[1], f[2], p) positive).
+  static std::vector<std::array<Index, 3>> cavity_faces(const Mesh& mesh, const std::vector<Index>& cavity)
+  {
+    std::vector<std::array<Index, 3>> faces;
+    for(Index o : cavity)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index n = mesh.neighbors[o][i];
+        if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
+          continue;
+        const auto& u = mesh.cells[o];
+        faces.push_back({u[outward_facet[i][1]], u[outward_facet[i][0]], u[outward_facet[i][2]]});
+      }
+    return faces;
+  }
+
+  /*!
+   * When no candidate point improves as it is: the first few whose cone is
+   * valid (the cavity star-shaped from them) are moved within the cavity's
+   * kernel, by a compass search on the cone's worst min dihedral. The
+   * cavity's faces stay, so any position that keeps the cone positive is a
+   * valid insertion. True if one beats the cavity's worst angle.
+   */
+  bool place_in_kernel(const Sliver_workspace_3<GT>& ws, Index c, const std::vector<qm::Vec3>& candidates,
+                       double& best, qm::Vec3& best_point, std::vector<Index>& best_cavity) const
+  {
+    using Point_3 = typename GT::Point_3;
+    const auto& mesh = ws.mesh();
+    const auto& t = mesh.cells[c];
+    double size = 0;
+    for(const auto& e : tet_edge_vertices)
+      size += std::sqrt(CGAL::squared_distance(mesh.points[t[e[0]]], mesh.points[t[e[1]]])) / 6;
+    std::vector<Index> cavity;
+    std::vector<std::array<Point_3, 3>> cone;
+    int tried = 0;
+    for(bool bowyer_watson : {true, false})
+      for(const qm::Vec3& x : candidates)
+      {
+        if(tried == max_kernel_searches)
+          return best >= 0;
+        double worst_old = 10, worst_new = 10;
+        const Point_3 s(x[0], x[1], x[2]);
+        if(!insertion_cavity(ws, c, s, bowyer_watson, -1, cavity, worst_old, worst_new, false))
+          continue;
+        ++tried;
+        cone.clear();
+        for(const auto& f : cavity_faces(mesh, cavity))
+          cone.push_back({mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]]});
+        // Worst angle of the cone from y, -1 if not positive; stops once at
+        // or under `bar`.
+        auto worst_from = [&](const qm::Vec3& y, double bar) {
+          const Point_3 p(y[0], y[1], y[2]);
+          double w = 10;
+          for(const auto& f : cone)
+          {
+            if(!ws.positive(f[0], f[1], f[2], p))
+              return -1.0;
+            w = std::min(w, tet_quality(f[0], f[1], f[2], p).min_dihedral);
+            if(w <= bar)
+              return w;
+          }
+          return w;
+        };
+        qm::Vec3 y = x;
+        double fy = worst_new;
+        for(double step = 0.25 * size; step > 1e-3 * size;)
+        {
+          bool moved = false;
+          for(int axis = 0; axis < 3 && !moved; ++axis)
+            for(double sign : {1.0, -1.0})
+            {
+              qm::Vec3 z = y;
+              z[axis] += sign * step;
+              const double fz = worst_from(z, fy);
+              if(fz > fy)
+              {
+                y = z;
+                fy = fz;
+                moved = true;
+                break;
+              }
+            }
+          if(!moved)
+            step *= 0.5;
+        }
+        if(fy > worst_old + m_move.min_gain && fy > best)
+        {
+          best = fy;
+          best_point = y;
+          best_cavity = cavity;
+        }
+      }
+    return best >= 0;
   }
 
   /*!
@@ -402,33 +594,30 @@ private:
    * would not beat both `to_beat` and the cavity's.
    */
   bool insertion_cavity(const Sliver_workspace_3<GT>& ws, Index c, const typename GT::Point_3& s, bool bowyer_watson,
-                        double to_beat, std::vector<Index>& cavity, double& worst_old, double& worst_new) const
+                        double to_beat, std::vector<Index>& cavity, double& worst_old, double& worst_new,
+                        bool prune = true) const
   {
     const auto& mesh = ws.mesh();
     auto P = [&](Index v) -> const typename GT::Point_3& { return mesh.points[v]; };
-    auto contains = [&](Index k) {
-      const auto& t = mesh.cells[k];
-      for(int i = 0; i < 4; ++i)
+    // The cell holding s: a visibility walk from c (at most a few dozen
+    // steps; the mesh near c need not be Delaunay, so a walk may cycle).
+    Index start = c;
+    for(int step = 0; start != no_index; ++step)
+    {
+      if(step == 48)
+        return false;
+      const auto& t = mesh.cells[start];
+      int exit = -1;
+      for(int i = 0; i < 4 && exit < 0; ++i)
       {
         std::array<typename GT::Point_3, 4> pts{P(t[0]), P(t[1]), P(t[2]), P(t[3])};
         pts[i] = s;
-        if(CGAL::orientation(pts[0], pts[1], pts[2], pts[3]) != CGAL::POSITIVE)
-          return false;
+        if(CGAL::orientation(pts[0], pts[1], pts[2], pts[3]) == CGAL::NEGATIVE)
+          exit = i;
       }
-      return true;
-    };
-    // The cell holding s, among the cells within a few facets of c.
-    std::vector<Index> near{c};
-    Index start = no_index;
-    ws.new_visit();
-    ws.first_visit(c);
-    for(std::size_t k = 0; k < near.size() && k < 256 && start == no_index; ++k)
-    {
-      if(contains(near[k]))
-        start = near[k];
-      for(Index n : mesh.neighbors[near[k]])
-        if(n != no_index && ws.first_visit(n))
-          near.push_back(n);
+      if(exit < 0)
+        break;
+      start = mesh.neighbors[start][exit];
     }
     if(start == no_index)
       return false;
@@ -493,7 +682,7 @@ private:
           return false;
         on_faces.insert(on_faces.end(), {a, b, d});
         worst_new = std::min(worst_new, tet_quality(P(a), P(b), P(d), s).min_dihedral);
-        if(worst_new <= std::max(to_beat, worst_old + m_move.min_gain))
+        if(prune && worst_new <= std::max(to_beat, worst_old + m_move.min_gain))
           return false; // cannot win: the rest is not worth computing
       }
     std::sort(all.begin(), all.end());
@@ -546,6 +735,11 @@ private:
         ++changes;
         continue;
       }
+      if(m_options.collapses && !limited && ws.min_dihedral(c) < m_min_dihedral && try_collapse(ws, c, q, r))
+      {
+        ++changes;
+        continue;
+      }
       if(m_options.steiner_points && !limited && ws.min_dihedral(c) < m_min_dihedral && try_insert(ws, c, q, r))
       {
         ++changes;
@@ -567,7 +761,9 @@ private:
   std::vector<Index> m_scratch_cells, m_scratch_ring, m_slots, m_star, m_touched;
   std::vector<std::array<Index, 4>> m_new_cells;
   std::vector<char> m_dirty; // per cell slot: worth trying
+  bool m_use_sd = true;      // the edge-SD criterion marks too (this pass)
   static constexpr unsigned char max_move_tries = 2;
+  static constexpr int max_kernel_searches = 3;
   std::vector<unsigned char> m_move_tries; // per vertex, this pass
 };
 
@@ -586,14 +782,21 @@ private:
  * perturbation), a move being kept only if the worst min dihedral of the
  * vertex's star strictly rises and the star stays positive (exact). A tet
  * that neither improves gets an interior Steiner point if one raises the
- * worst angle around it (`Sliver_options::steiner_points`). Passes repeat
- * until no tet changes or `max_passes`.
+ * worst angle around it (`Sliver_options::steiner_points`); before that, a
+ * free vertex of it may be collapsed onto a neighbour if that raises the
+ * worst angle of its star (`Sliver_options::collapses`). The edge-SD
+ * criterion marks in the first and the last pass; the passes between work
+ * on the angles. Passes repeat until no tet changes or `max_passes`.
  *
- * Guarantees: boundary facets are kept (the same vertex triples, outward,
+ * Guarantees: boundary facets are kept (the same triples of points, outward,
  * with their `input_facet` tags); boundary vertices and the vertices marked
  * in `protected_vertices` never move; Steiner points are appended (after the
- * existing vertices, `input_vertex` no_index), never on the boundary; a
- * valid mesh stays valid; the volume is unchanged. Cells may be renumbered; adjacency is rebuilt at the end.
+ * existing vertices, `input_vertex` no_index), never on the boundary;
+ * collapsed vertices (free ones without an `input_vertex`) are dropped and
+ * the others keep their order (so the
+ * indices after a dropped vertex shift down); a valid mesh stays valid and
+ * has no unused vertex; the volume is unchanged.
+ * Cells may be renumbered; adjacency is rebuilt at the end.
  *
  * \param mesh the mesh, changed in place.
  * \param options which tets are slivers, the passes, the vertex moves (`Sliver_options`).

@@ -283,6 +283,13 @@ public:
     return v;
   }
 
+  /// Vertex `v` has lost its last cell (a collapse): `finish()` drops it.
+  void remove_vertex(Index v)
+  {
+    m_vertex_cell[v] = no_index;
+    m_removed.push_back(v);
+  }
+
   /// Moves vertex `v` and rescores the cells of its star.
   void move_vertex(Index v, const Point_3& p, const std::vector<Index>& star)
   {
@@ -314,6 +321,8 @@ public:
       for(Index& n : nb)
         if(n != no_index)
           n = new_id[n];
+    if(!m_removed.empty())
+      drop_removed_vertices();
 
     std::unordered_map<std::array<Index, 3>, Index, Vertex_triple_hash> tags;
     tags.reserve(m_mesh.boundary.size());
@@ -341,6 +350,35 @@ public:
   }
 
 private:
+  // Renumbers the vertices without the removed ones (order kept).
+  void drop_removed_vertices()
+  {
+    std::vector<char> gone(m_mesh.points.size(), 0);
+    for(Index v : m_removed)
+      gone[v] = 1;
+    std::vector<Index> new_id(m_mesh.points.size(), no_index);
+    Index w = 0;
+    for(Index v = 0; v < m_mesh.points.size(); ++v)
+      if(!gone[v])
+      {
+        new_id[v] = w;
+        m_mesh.points[w] = m_mesh.points[v];
+        if(v < m_mesh.input_vertex.size())
+          m_mesh.input_vertex[w] = m_mesh.input_vertex[v];
+        ++w;
+      }
+    m_mesh.points.resize(w);
+    if(m_mesh.input_vertex.size() > w)
+      m_mesh.input_vertex.resize(w);
+    for(auto& t : m_mesh.cells)
+      for(Index& v : t)
+        v = new_id[v];
+    for(Boundary_facet& f : m_mesh.boundary)
+      for(Index& v : f.vertices)
+        v = new_id[v];
+    m_removed.clear();
+  }
+
   struct Outer
   {
     std::array<Index, 3> key;
@@ -356,6 +394,7 @@ private:
   std::vector<Index> m_vertex_cell;
   std::vector<bool> m_on_boundary;
   std::vector<Index> m_free;
+  std::vector<Index> m_removed; // vertices without cells
   // Visit marks of `new_visit()`; mutable as they are scratch, not state.
   mutable std::vector<std::uint32_t> m_visit;
   mutable std::uint32_t m_visit_epoch = 0;
