@@ -423,11 +423,10 @@ Triangle_quality triangle_quality(const Surface_mesh_3& sm)
 }
 
 // The acceptance criteria of issue 6 on CGAL's liver.inr.gz (label 255).
-// DISABLED: built as the tests are, with CGAL's assertions on (-UNDEBUG),
-// the balloon's fit stops about 10 s in on an assertion of CGAL 5.5's
-// isotropic remeshing of a face subset ("is_on_patch_border(end)",
-// remesh_impl.h:1364, in the two-size re-meshing of the fit); in the Release
-// rd_segment (NDEBUG) every criterion is met (doc/image_segmentation.md).
+// DISABLED: with assertions on (-UNDEBUG) it runs to the end (the fit's
+// subset re-meshing no longer trips CGAL's "is_on_patch_border(end)") but
+// takes about 130 s, and the balloon's min angle (22.07) is under that of the
+// marching iso-surface before butterfly (22.79); doc/image_segmentation.md.
 // Run it with --gtest_also_run_disabled_tests --gtest_filter='*Liver*'.
 TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
 {

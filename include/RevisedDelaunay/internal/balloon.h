@@ -427,16 +427,27 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Field_sampler* fit,
     const auto np = CGAL::parameters::number_of_iterations(rounds).number_of_relaxation_steps(3);
     if(adaptive)
     {
-      std::vector<face_descriptor> coarse, small;
-      for(face_descriptor fd : faces(tm))
-        (in_fine_region(fd) ? small : coarse).push_back(fd);
-      PMP::isotropic_remeshing(coarse, length, tm, np);
-      tm.collect_garbage();
-      small.clear();
-      for(face_descriptor fd : faces(tm))
-        if(in_fine_region(fd))
-          small.push_back(fd);
-      PMP::isotropic_remeshing(small, length * prm.fine_edge_ratio, tm, np);
+      // Each size re-meshes its own faces. CGAL 5.5's re-meshing of a face
+      // subset assumes a patch border of simple loops: a set pinched at a
+      // vertex breaks its walk along the border, so it is unpinched first;
+      // and collapsing a border edge can shrink a hole of the patch to one
+      // face, whose next border collapse mislabels the merged edges (an
+      // assertion, or a wrong border without assertions), so border edges
+      // are only split, never collapsed (holes never shrink).
+      const auto patch = [&](bool fine_side) {
+        tm.collect_garbage(); // the faces are indexed densely
+        std::vector<char> in(num_faces(tm), 0);
+        for(face_descriptor fd : faces(tm))
+          in[std::size_t(fd)] = in_fine_region(fd) == fine_side;
+        unpinch_face_set(tm, in);
+        std::vector<face_descriptor> selected;
+        for(face_descriptor fd : faces(tm))
+          if(in[std::size_t(fd)])
+            selected.push_back(fd);
+        return selected;
+      };
+      PMP::isotropic_remeshing(patch(false), length, tm, np.collapse_constraints(false));
+      PMP::isotropic_remeshing(patch(true), length * prm.fine_edge_ratio, tm, np.collapse_constraints(false));
     }
     else
       PMP::isotropic_remeshing(faces(tm), length, tm, np);
@@ -1085,8 +1096,10 @@ inline Boundary_pull_report pull_to_label_boundary(Surface_mesh_3& tm, const Lab
         const Face_snapshot before(tm);
         // split, collapse, flip; the remesher's relaxation would visit every
         // vertex of the surface, so the patch is relaxed here instead
-        PMP::isotropic_remeshing(region, fine_length, tm,
-                                 CGAL::parameters::number_of_iterations(2).number_of_relaxation_steps(0));
+        // (border edges only split: see the fit's re-meshing in inflate_balloon)
+        PMP::isotropic_remeshing(
+          region, fine_length, tm,
+          CGAL::parameters::number_of_iterations(2).number_of_relaxation_steps(0).collapse_constraints(false));
         tm.collect_garbage();
         const std::vector<face_descriptor> patch = before.changed();
         std::vector<char> in_patch(num_vertices(tm), 0);
