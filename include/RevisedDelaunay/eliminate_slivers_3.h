@@ -449,7 +449,6 @@ private:
         candidates.push_back(x);
       }
     }
-    double old_min = ws.min_dihedral(c);
     double best = -1;
     std::vector<Index> best_cavity;
     qm::Vec3 best_point{};
@@ -473,12 +472,10 @@ private:
           best = worst_new;
           best_cavity = cavity;
           best_point = x;
-          old_min = worst_old;
         }
       }
     if(best < 0 && !place_in_kernel(ws, c, candidates, best, best_point, best_cavity))
       return false;
-    (void)old_min;
     const Index v = ws.add_vertex(Point_3(best_point[0], best_point[1], best_point[2]));
     m_move_tries.push_back(0);
     m_new_cells.clear();

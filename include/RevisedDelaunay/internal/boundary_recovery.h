@@ -427,28 +427,11 @@ public:
   /// by edges missing from the mesh; sorted for determinism.
   std::vector<std::vector<Triple>> missing_patches(const std::vector<Triple>& facets)
   {
-    std::vector<Index> parent(facets.size());
-    for(Index k = 0; k < facets.size(); ++k)
-      parent[k] = k;
-    auto find = [&](Index k) {
-      while(parent[k] != k)
-        k = parent[k] = parent[parent[k]];
-      return k;
-    };
-    std::unordered_map<std::uint64_t, Index> first;
-    for(Index k = 0; k < facets.size(); ++k)
-      for(int j = 0; j < 3; ++j)
-      {
-        const Index a = facets[k][j], b = facets[k][(j + 1) % 3];
-        if(has_edge(a, b))
-          continue;
-        auto it = first.emplace(edge_key(a, b), k);
-        if(!it.second)
-          parent[find(k)] = find(it.first->second);
-      }
+    const std::vector<Index> root =
+        edge_joined_roots(facets, [&](Index a, Index b) { return !has_edge(a, b); });
     std::map<Index, std::vector<Triple>> groups;
     for(Index k = 0; k < facets.size(); ++k)
-      groups[find(k)].push_back(facets[k]);
+      groups[root[k]].push_back(facets[k]);
     std::vector<std::vector<Triple>> out;
     for(auto& g : groups)
       out.push_back(std::move(g.second));
@@ -1134,34 +1117,46 @@ private:
     return !cavity.empty();
   }
 
-  /// Components of the cavity's boundary faces, joined across edges that are
-  /// not separators.
-  static std::vector<Index> boundary_components(const std::vector<Cell>& faces,
-                                                const std::unordered_set<std::uint64_t>& separators)
+  /// Union-find of triangles (the first three entries of each) joined across
+  /// the edges (a, b) that `joins` accepts: the root of each one's component.
+  template <class Triangle, class Joins>
+  static std::vector<Index> edge_joined_roots(const std::vector<Triangle>& triangles, const Joins& joins)
   {
-    std::vector<Index> parent(faces.size());
-    for(Index k = 0; k < faces.size(); ++k)
+    std::vector<Index> parent(triangles.size());
+    for(Index k = 0; k < triangles.size(); ++k)
       parent[k] = k;
     auto find = [&](Index k) {
       while(parent[k] != k)
         k = parent[k] = parent[parent[k]];
       return k;
     };
-    std::unordered_map<std::uint64_t, Index> first_face;
-    for(Index k = 0; k < faces.size(); ++k)
+    std::unordered_map<std::uint64_t, Index> first;
+    for(Index k = 0; k < triangles.size(); ++k)
       for(int j = 0; j < 3; ++j)
       {
-        const std::uint64_t e = edge_key(faces[k][j], faces[k][(j + 1) % 3]);
-        if(separators.count(e))
+        const Index a = triangles[k][j], b = triangles[k][(j + 1) % 3];
+        if(!joins(a, b))
           continue;
-        auto it = first_face.emplace(e, k);
+        auto it = first.emplace(edge_key(a, b), k);
         if(!it.second)
           parent[find(k)] = find(it.first->second);
       }
+    for(Index k = 0; k < triangles.size(); ++k)
+      parent[k] = find(k);
+    return parent;
+  }
+
+  /// Components of the cavity's boundary faces, joined across edges that are
+  /// not separators.
+  static std::vector<Index> boundary_components(const std::vector<Cell>& faces,
+                                                const std::unordered_set<std::uint64_t>& separators)
+  {
+    const std::vector<Index> root =
+        edge_joined_roots(faces, [&](Index a, Index b) { return !separators.count(edge_key(a, b)); });
     std::vector<Index> comp(faces.size());
     std::unordered_map<Index, Index> id;
     for(Index k = 0; k < faces.size(); ++k)
-      comp[k] = id.emplace(find(k), Index(id.size())).first->second;
+      comp[k] = id.emplace(root[k], Index(id.size())).first->second;
     return comp;
   }
 
