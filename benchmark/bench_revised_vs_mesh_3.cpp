@@ -13,6 +13,10 @@
 // and g: > 1 means the revised mesher is faster) and tets_ratio (their tets /
 // the revised mesher's).
 //
+// BM_revised_remesh is the revised mesher on the surface remeshed to the
+// granularity (--surface remesh; input vertices and facets not kept, as with
+// Mesh_3), BM_mesh_3_vs_remesh Mesh_3 at its tet count.
+//
 // Run:   bench_revised_vs_mesh_3 --benchmark_counters_tabular=true
 // Size mapping check (Mesh_3 over a range of cell-size factors, tets_ratio):
 //        RD_CALIBRATE_MESH_3=1 bench_revised_vs_mesh_3 --benchmark_filter=calibrate
@@ -30,6 +34,7 @@
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 
 using namespace RevisedDelaunay;
@@ -61,28 +66,34 @@ struct Revised_run
 
 // The revised mesher's time and size per (input, g), for the ratios. Filled
 // by BM_revised; measured on demand when a peer runs without it (a filter).
-std::map<std::pair<int, int>, Revised_run>& revised_runs()
+// Keyed by (input, g, remesh): `remesh` runs the revised mesher on the
+// surface remeshed to the granularity (--surface remesh), as Mesh_3 also
+// resamples the surface; the others keep it (--surface none, the default).
+using Run_key = std::tuple<int, int, bool>;
+std::map<Run_key, Revised_run>& revised_runs()
 {
-  static std::map<std::pair<int, int>, Revised_run> runs;
+  static std::map<Run_key, Revised_run> runs;
   return runs;
 }
 
-Mesh_result_3<> mesh_revised(int in, int g)
+Mesh_result_3<> mesh_revised(int in, int g, bool remesh)
 {
   Revised_delaunay_options o;
   o.granularity = g;
+  if(remesh)
+    o.surface_mode = Surface_mode::remesh;
   return revised_delaunay_mesh_3(input(in), o);
 }
 
-const Revised_run& revised_run(int in, int g)
+const Revised_run& revised_run(int in, int g, bool remesh = false)
 {
-  auto it = revised_runs().find({in, g});
+  auto it = revised_runs().find({in, g, remesh});
   if(it == revised_runs().end())
   {
     const auto start = std::chrono::steady_clock::now();
-    const Mesh_result_3<> r = mesh_revised(in, g);
+    const Mesh_result_3<> r = mesh_revised(in, g, remesh);
     Revised_run run{seconds_since(start), double(r.mesh.cells.size())};
-    it = revised_runs().emplace(std::make_pair(in, g), run).first;
+    it = revised_runs().emplace(Run_key{in, g, remesh}, run).first;
   }
   return it->second;
 }
@@ -102,9 +113,9 @@ void set_quality(benchmark::State& state, const Tetrahedral_mesh_3<>& mesh, cons
   state.counters["valid"] = q.validity.is_valid() ? 1 : 0;
 }
 
-void set_ratios(benchmark::State& state, int in, int g, double seconds, double tets)
+void set_ratios(benchmark::State& state, int in, int g, double seconds, double tets, bool remesh = false)
 {
-  const Revised_run& rev = revised_run(in, g);
+  const Revised_run& rev = revised_run(in, g, remesh);
   state.counters["time_ratio"] = rev.seconds > 0 ? seconds / rev.seconds : 0;
   state.counters["tets_ratio"] = rev.tets > 0 ? tets / rev.tets : 0;
 }
@@ -135,7 +146,7 @@ void BM_space(benchmark::State& state)
   run_own(state, [&] { return space_disassembling_mesh_3(input(int(state.range(0))), o); });
 }
 
-void BM_revised(benchmark::State& state)
+void revised(benchmark::State& state, bool remesh)
 {
   const int in = int(state.range(0)), g = int(state.range(1));
   double seconds = 0, tets = 0;
@@ -144,14 +155,17 @@ void BM_revised(benchmark::State& state)
   for(auto _ : state)
   {
     const auto start = std::chrono::steady_clock::now();
-    r = mesh_revised(in, g);
+    r = mesh_revised(in, g, remesh);
     seconds = seconds_since(start);
     state.SetIterationTime(seconds);
   }
   tets = double(r.mesh.cells.size());
-  revised_runs()[{in, g}] = Revised_run{seconds, tets};
+  revised_runs()[Run_key{in, g, remesh}] = Revised_run{seconds, tets};
   set_quality(state, r.mesh, input(in), seconds);
 }
+
+void BM_revised(benchmark::State& state) { revised(state, false); }
+void BM_revised_remesh(benchmark::State& state) { revised(state, true); }
 
 void BM_traditional(benchmark::State& state)
 {
@@ -163,7 +177,7 @@ void BM_traditional(benchmark::State& state)
 // One peer run per iteration; a failed or absent peer ends the benchmark
 // with SkipWithError, which Google Benchmark reports without counters.
 template <class Run>
-void run_peer(benchmark::State& state, int in, int g, Run&& run)
+void run_peer(benchmark::State& state, int in, int g, Run&& run, bool remesh = false)
 {
   state.SetLabel(input_name[in]);
   bl::Baseline_result r;
@@ -178,7 +192,7 @@ void run_peer(benchmark::State& state, int in, int g, Run&& run)
     state.SetIterationTime(r.seconds);
   }
   set_quality(state, r.mesh, input(in), r.seconds);
-  set_ratios(state, in, g, r.seconds, double(r.mesh.cells.size()));
+  set_ratios(state, in, g, r.seconds, double(r.mesh.cells.size()), remesh);
 }
 
 void BM_mesh_3(benchmark::State& state)
@@ -188,6 +202,17 @@ void BM_mesh_3(benchmark::State& state)
   bl::Tet_count_target target;
   target.tets = std::size_t(revised_run(in, g).tets);
   run_peer(state, in, g, [&] { return bl::run_mesh_3(input(in), g, bl::Mesh_3_size_mapping(), target); });
+}
+
+// Mesh_3 at the tet count of the revised mesher on the remeshed surface;
+// its time_ratio is against that run.
+void BM_mesh_3_vs_remesh(benchmark::State& state)
+{
+  const int in = int(state.range(0)), g = int(state.range(1));
+  bl::Tet_count_target target;
+  target.tets = std::size_t(revised_run(in, g, true).tets);
+  run_peer(
+      state, in, g, [&] { return bl::run_mesh_3(input(in), g, bl::Mesh_3_size_mapping(), target); }, true);
 }
 
 // The size mapping alone (no count matching): Mesh_3 with cell and facet
@@ -234,6 +259,14 @@ void inputs_and_granularities(benchmark::internal::Benchmark* b)
   b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 }
 
+// Femur at g = 10, 20, 40, for the remeshed-surface pair.
+void femur_granularities(benchmark::internal::Benchmark* b)
+{
+  for(int g : {10, 20, 40})
+    b->Args({0, g});
+  b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+
 // The size-independent peers (TetGen, traditional) once per input; the g
 // argument only picks the revised run of the ratios.
 void inputs_only(benchmark::internal::Benchmark* b)
@@ -247,6 +280,8 @@ void inputs_only(benchmark::internal::Benchmark* b)
 
 BENCHMARK(BM_revised)->Apply(inputs_and_granularities);
 BENCHMARK(BM_mesh_3)->Apply(inputs_and_granularities);
+BENCHMARK(BM_revised_remesh)->Apply(femur_granularities);
+BENCHMARK(BM_mesh_3_vs_remesh)->Apply(femur_granularities);
 BENCHMARK(BM_space)->Apply(inputs_and_granularities);
 BENCHMARK(BM_traditional)->Apply(inputs_only);
 BENCHMARK(BM_gmsh)->Apply(inputs_and_granularities);

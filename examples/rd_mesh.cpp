@@ -44,7 +44,7 @@ const char* usage =
     "  --seed-point X,Y,Z     start of the balloon (default: the deepest voxel)\n"
     "  --save-surface F.off   keep the surface extracted from the image\n"
     "revised Delaunay (paper §3):\n"
-    "  --surface M            none | refine | simplify | auto: surface optimization to h (default: none)\n"
+    "  --surface M            none | refine | simplify | auto | remesh: surface optimization to h (default: none)\n"
     "  --lattice L            cubic | bcc: preset interior points (default: bcc)\n"
     "  --jitter X             random disarrangement of the interior points, X relative to the bbox (paper: 1e-4; default: 0)\n"
     "  --predicates P         exact | inexact (default: exact)\n"

@@ -245,6 +245,59 @@ TEST(SliverFlips, FourFourFlipPicksTheShortDiagonal)
   }
 }
 
+TEST(SliverFlips, EdgeRemovalReplacesADegreeSixEdge)
+{
+  // Six cells around the axis pq of a squashed hexagonal bipyramid (ring
+  // squashed to 0.2 in y, apexes at z = +-0.5): no 3-2 or 4-4 flip removes
+  // a degree-6 edge. The best re-triangulation of the ring (8 cells without
+  // pq) has a worst min dihedral of 26.77 degrees (all 14 triangulations
+  // enumerated by hand), against 19.11 for the six cells.
+  std::vector<Point> pts = {{0, 0, 0.5}, {0, 0, -0.5}};
+  for(int k = 0; k < 6; ++k)
+    pts.emplace_back(std::cos(k * CGAL_PI / 3), 0.2 * std::sin(k * CGAL_PI / 3), 0);
+  std::vector<std::array<Index, 4>> cells;
+  for(Index k = 0; k < 6; ++k)
+    cells.push_back({0, 1, 2 + k, 2 + (k + 1) % 6});
+  Mesh m = make_mesh(pts, cells);
+  EXPECT_NEAR(min_dihedral_deg(m), 19.11, 0.01);
+  {
+    internal::Sliver_workspace_3<K> ws(m);
+    std::vector<Index> ring_cells, ring;
+    ASSERT_TRUE(internal::edge_ring(ws, 0, 0, 1, internal::max_edge_removal_ring, ring_cells, ring));
+    ASSERT_EQ(ring.size(), 6u);
+    internal::Flip_candidate f;
+    ASSERT_TRUE(internal::best_edge_removal(ws, 0, 1, ring_cells, ring, -1, f));
+    EXPECT_EQ(f.kind, internal::Flip_kind::edge_removal);
+    EXPECT_EQ(f.n_old, 6);
+    EXPECT_EQ(f.n_new, 8);
+    EXPECT_NEAR(internal::qm::to_degrees(f.min_dihedral), 26.77, 0.01);
+    // Above the bar it cannot reach: no candidate.
+    internal::Flip_candidate g;
+    EXPECT_FALSE(internal::best_edge_removal(ws, 0, 1, ring_cells, ring, f.min_dihedral, g));
+    // Applied, it is a valid mesh of the same volume without the edge pq.
+    const double volume = total_volume(m);
+    std::vector<Index> slots;
+    ws.replace(f.old_cells.data(), f.n_old, f.new_cells.data(), f.n_new, slots);
+    ws.finish();
+    EXPECT_TRUE(check_validity(m).is_valid());
+    EXPECT_NEAR(total_volume(m), volume, 1e-12);
+    EXPECT_EQ(m.cells.size(), 8u);
+    for(const auto& c : m.cells)
+      EXPECT_FALSE(std::count(c.begin(), c.end(), 0u) && std::count(c.begin(), c.end(), 1u));
+    EXPECT_NEAR(min_dihedral_deg(m), 26.77, 0.01);
+  }
+  // Through eliminate_slivers_3, with and without it.
+  Sliver_options o;
+  o.smoothing = o.perturbation = o.steiner_points = o.collapses = false;
+  o.min_dihedral_deg = 40;
+  Mesh with = make_mesh(pts, cells), without = make_mesh(pts, cells);
+  check_elimination(with, o);
+  o.edge_removal = false;
+  const auto r = check_elimination(without, o);
+  EXPECT_EQ(r.edge_removals, 0u);
+  EXPECT_GT(min_dihedral_deg(with), 19.11);
+}
+
 TEST(SliverFlips, NoFlipWhenNothingImproves)
 {
   // Two good tets: a 2-3 flip is possible but would make them worse.

@@ -349,7 +349,7 @@ TEST(Butterfly, RefusesOpenMeshes)
 
 TEST(OptimizeSurface, ModeStringsAndSpacing)
 {
-  for(const char* s : {"none", "refine", "simplify", "auto"})
+  for(const char* s : {"none", "refine", "simplify", "auto", "remesh"})
     EXPECT_EQ(to_string(surface_mode_from_string(s)), s);
   EXPECT_THROW(surface_mode_from_string("smooth"), Input_error);
   const Mesh sphere = read_surface(data("sphere.off"));
@@ -438,6 +438,41 @@ TEST(OptimizeSurface, SimplifyFemurKeepsItSound)
   expect_sound(out);
   const double v0 = PMP::volume(input), v1 = PMP::volume(out);
   EXPECT_NEAR(v1 / v0, 1.0, 0.02);
+}
+
+TEST(OptimizeSurface, RemeshFemurRemovesItsCapsAndStaysSound)
+{
+  // Femur has 115 triangles with an angle over 150 degrees, up to 178.6;
+  // after the isotropic remeshing and the cap flips at most 2 are left, none
+  // over 160, and the surface is sound with nearly the same volume (shorter
+  // edges are retried where the thin parts fold).
+  const Mesh input = read_surface(data("femur.off"));
+  Surface_optimization_options o;
+  o.mode = Surface_mode::remesh;
+  o.target_edge_length = granularity_spacing(input, 20);
+  Surface_optimization_report r;
+  const Mesh out = optimize_surface_3(input, o, &r);
+  EXPECT_EQ(r.applied.rfind("remesh (7798 -> ", 0), 0u) << r.applied;
+  expect_sound(out);
+  const double v0 = PMP::volume(input), v1 = PMP::volume(out);
+  EXPECT_NEAR(v1 / v0, 1.0, o.max_volume_change);
+  auto caps = [](const Mesh& tm, double& largest) {
+    std::size_t n = 0;
+    largest = 0;
+    for(auto f : tm.faces())
+    {
+      const double a = internal::largest_angle(tm, f);
+      n += a > 150;
+      largest = std::max(largest, a);
+    }
+    return n;
+  };
+  double largest_in = 0, largest_out = 0;
+  EXPECT_EQ(caps(input, largest_in), 115u);
+  EXPECT_LE(caps(out, largest_out), 2u);
+  EXPECT_LT(largest_out, 160.0);
+  o.remesh_ratio = 0;
+  EXPECT_THROW(optimize_surface_3(input, o), Input_error);
 }
 
 TEST(OptimizeSurface, AutoFollowsTheDocumentedRule)

@@ -46,10 +46,19 @@ struct Sliver_options
   /// Passes over the marked tets; a pass that changes nothing ends the run.
   int max_passes = 8;
   bool flips = true;
+  /// Edge removal (with the flips): an interior edge of degree 5 to 7 is
+  /// replaced by the best triangulation of its ring. Off by default: on
+  /// femur it lowers the count under 10 degrees but not the min, and costs
+  /// 15-25% more time (doc/sliver_elimination.md).
+  bool edge_removal = false;
   /// Centroid of the star and steps away from the worst tet's opposite face.
   bool smoothing = true;
+  /// Steps up the finite-difference gradient of the worst cells' angle.
+  bool gradient_moves = true;
   /// Seeded random moves of decreasing size.
   bool perturbation = true;
+  /// Random directions tried per vertex move.
+  int perturbation_trials = 8;
   /// Interior Steiner points for the slivers that flips and moves cannot fix
   /// (their vertices on the boundary); never on the boundary itself.
   bool steiner_points = true;
@@ -71,6 +80,7 @@ struct Sliver_elimination_report
   std::size_t below_5_after = 0, below_10_after = 0;
   std::size_t marked_before = 0, marked_after = 0;
   std::size_t flips_23 = 0, flips_32 = 0, flips_44 = 0, vertex_moves = 0, passes = 0;
+  std::size_t edge_removals = 0; ///< interior edges of degree 5 to 7 removed (ring re-triangulated)
   std::size_t steiner_points = 0; ///< interior points inserted
   std::size_t collapses = 0;      ///< free vertices removed by an edge collapse
   double seconds = 0;
@@ -93,6 +103,8 @@ public:
     m_min_dihedral = options.min_dihedral_deg * 3.14159265358979323846 / 180.0;
     m_move.smoothing = options.smoothing;
     m_move.perturbation = options.perturbation;
+    m_move.gradient = options.gradient_moves;
+    m_move.perturbation_trials = options.perturbation_trials;
   }
 
   Sliver_elimination_report run()
@@ -256,7 +268,7 @@ private:
 
   bool try_flip(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r)
   {
-    const Flip_candidate f = best_flip(ws, c, true, true, true, m_scratch_cells, m_scratch_ring);
+    const Flip_candidate f = best_flip(ws, c, true, true, true, m_scratch_cells, m_scratch_ring, m_options.edge_removal);
     if(f.kind == Flip_kind::none)
       return false;
     double old_min = 10, old_sd = 0;
@@ -273,7 +285,8 @@ private:
     {
     case Flip_kind::flip_23: ++r.flips_23; break;
     case Flip_kind::flip_32: ++r.flips_32; break;
-    default: ++r.flips_44; break;
+    case Flip_kind::flip_44: ++r.flips_44; break;
+    default: ++r.edge_removals; break;
     }
     touch_after_flip(q, ws);
     return true;

@@ -11,6 +11,8 @@
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 
 #include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -35,13 +37,14 @@
 
 namespace RevisedDelaunay {
 
-/// What `optimize_surface_3()` may do (CLI strings none|refine|simplify|auto).
+/// What `optimize_surface_3()` may do (CLI strings none|refine|simplify|auto|remesh).
 enum class Surface_mode
 {
   none,     ///< keep the surface as it is
   refine,   ///< adaptive butterfly subdivision of the faces longer than h
   simplify, ///< edge collapse of the edges much shorter than h
-  automatic ///< refine, simplify or nothing, from the median edge length
+  automatic, ///< refine, simplify or nothing, from the median edge length
+  remesh     ///< isotropic remeshing to edges of remesh_ratio * h (input vertices not kept)
 };
 
 /// The CLI spelling of `mode`.
@@ -53,14 +56,16 @@ inline std::string to_string(Surface_mode mode)
   case Surface_mode::refine: return "refine";
   case Surface_mode::simplify: return "simplify";
   case Surface_mode::automatic: return "auto";
+  case Surface_mode::remesh: return "remesh";
   }
   return "?";
 }
 
-/// Parses none|refine|simplify|auto. \throws Input_error (`invalid_parameter`).
+/// Parses none|refine|simplify|auto|remesh. \throws Input_error (`invalid_parameter`).
 inline Surface_mode surface_mode_from_string(const std::string& s)
 {
-  for(Surface_mode m : {Surface_mode::none, Surface_mode::refine, Surface_mode::simplify, Surface_mode::automatic})
+  for(Surface_mode m : {Surface_mode::none, Surface_mode::refine, Surface_mode::simplify, Surface_mode::automatic,
+                        Surface_mode::remesh})
     if(s == to_string(m))
       return m;
   throw Input_error(Input_error_kind::invalid_parameter,
@@ -90,6 +95,10 @@ struct Surface_optimization_options
   /// Simplification is undone (and retried gentler) if it changes the
   /// volume by more than this fraction.
   double max_volume_change = 0.02;
+  /// `remesh` aims at edges of remesh_ratio * h (CGAL's isotropic_remeshing,
+  /// `remesh_iterations` rounds of split, collapse, flip and smoothing).
+  double remesh_ratio = 0.35;
+  int remesh_iterations = 5;
   /// Caps of the refinement: rounds, and faces of the result.
   int max_refine_rounds = 8;
   std::size_t max_faces = 2000000;
@@ -470,6 +479,69 @@ inline bool simplify_surface(Surface_mesh_3& tm, double threshold, double max_vo
   return false;
 }
 
+/// Largest angle of face `f`, degrees.
+inline double largest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index f)
+{
+  std::array<Surface_mesh_3::Point, 3> p;
+  int i = 0;
+  for(auto v : CGAL::vertices_around_face(tm.halfedge(f), tm))
+    p[i++] = tm.point(v);
+  double a = 0;
+  for(int k = 0; k < 3; ++k)
+    a = std::max(a, CGAL::approximate_angle(p[(k + 1) % 3], p[k], p[(k + 2) % 3]));
+  return a;
+}
+
+/// Triangles with a larger angle (degrees) are caps to the remeshing.
+constexpr double cap_angle = 150.0;
+
+/// CGAL's isotropic remeshing of the whole surface to edges of `target`;
+/// if the result is not sound (thin parts self-intersect when the edges are
+/// long for them) or changes the volume by more than `max_volume_change`,
+/// shorter edges are tried (x 0.7, up to 4 times). Returns the edge length
+/// used, 0 (and `tm` left alone) if all fail.
+inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, double max_volume_change,
+                             std::vector<std::string>& notices)
+{
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  const double volume = CGAL::to_double(PMP::volume(tm));
+  for(int attempt = 0; attempt < 5; ++attempt, target *= 0.7)
+  {
+    Surface_mesh_3 candidate = tm;
+    PMP::isotropic_remeshing(faces(candidate), target, candidate, CGAL::parameters::number_of_iterations(iterations));
+    candidate.collect_garbage();
+    // The remeshing can leave a few caps where the surface curves fast; a
+    // tet on a cap is flat, so they are flipped away (needles collapsed).
+    std::vector<Surface_mesh_3::Face_index> bad;
+    for(int round = 0; round < 3; ++round)
+    {
+      bad.clear();
+      for(auto f : candidate.faces())
+        if(largest_angle(candidate, f) > cap_angle)
+          bad.push_back(f);
+      if(bad.empty())
+        break;
+      PMP::experimental::remove_almost_degenerate_faces(bad, candidate, std::cos(cap_angle * CGAL_PI / 180.0), 4.0,
+                                                        0.5 * target);
+      candidate.collect_garbage();
+    }
+    std::string defect = surface_defect(candidate);
+    if(defect.empty())
+    {
+      const double change = CGAL::to_double(PMP::volume(candidate)) / volume - 1.0;
+      if(!(std::abs(change) <= max_volume_change))
+        defect = "change its volume by " + format_length(100.0 * change) + "%";
+    }
+    if(defect.empty())
+    {
+      tm = std::move(candidate);
+      return target;
+    }
+    notices.push_back("remeshing to edges of " + format_length(target) + " made the surface " + defect);
+  }
+  return 0;
+}
+
 } // namespace internal
 
 /*!
@@ -483,7 +555,11 @@ inline bool simplify_surface(Surface_mesh_3& tm, double threshold, double max_vo
  *   edges shorter than `simplify_ratio` * h, shortest first, Lindstrom-Turk
  *   placement, with a filter against folds and slivers;
  * - `automatic`: median edge length L; refine if L > `sparse_ratio` * h,
- *   simplify if L < `dense_ratio` * h, else nothing.
+ *   simplify if L < `dense_ratio` * h, else nothing;
+ * - `remesh`: `CGAL::Polygon_mesh_processing::isotropic_remeshing` to edges
+ *   of `remesh_ratio` * h. Neither input vertices nor facets are kept, as
+ *   with Mesh_3, but no triangle is a cap or a needle, so the tets on the
+ *   surface can be well shaped.
  *
  * The result is always closed, manifold, outward oriented and free of
  * self-intersections: a step that would break this is undone (with a notice
@@ -544,6 +620,21 @@ inline Surface_mesh_3 optimize_surface_3(const Surface_mesh_3& input, const Surf
         r.applied = "refine (" + std::to_string(rounds) + " butterfly round" + (rounds > 1 ? "s" : "") + ")";
       else
         r.notices.push_back("refine: no edge is longer than " + internal::format_length(options.refine_ratio * h));
+    }
+    else if(mode == Surface_mode::remesh)
+    {
+      const double target = options.remesh_ratio * h;
+      if(!(target > 0) || options.remesh_iterations < 1)
+        throw Input_error(Input_error_kind::invalid_parameter,
+                          "surface remeshing needs a positive remesh_ratio and at least one iteration");
+      const std::size_t before = out.number_of_faces();
+      const double used =
+          internal::remesh_surface(out, target, options.remesh_iterations, options.max_volume_change, r.notices);
+      if(used > 0)
+        r.applied = "remesh (" + std::to_string(before) + " -> " + std::to_string(out.number_of_faces()) +
+                    " faces, edges of " + internal::format_length(used) + ")";
+      else
+        r.notices.push_back("remesh: no sound remeshing; the input surface is kept");
     }
     else if(mode == Surface_mode::simplify)
     {

@@ -68,6 +68,8 @@ struct Revised_delaunay_options
   /// refines coarse ones by butterfly (the volume moves toward the smooth
   /// surface, +2.6% on sphere.off at g = 10); see doc/revised_delaunay.md.
   Surface_mode surface_mode = Surface_mode::none;
+  /// `remesh` mode: surface edges of remesh_ratio * h.
+  double remesh_ratio = 0.35;
   /// §3.4: lattice of the preset interior points (bcc: far fewer slivers).
   Lattice lattice = Lattice::bcc;
   /// §3.5: move the interior points (never the surface points) at random.
@@ -130,6 +132,9 @@ struct Revised_delaunay_report
   bool slivers_eliminated = false;
   double min_dihedral_before = 0, min_dihedral_after = 0;
   std::size_t below_5_before = 0, below_5_after = 0, below_10_before = 0, below_10_after = 0;
+  std::size_t sliver_flips = 0;         ///< 2-3, 3-2 and 4-4 flips
+  std::size_t sliver_edge_removals = 0; ///< edges of degree 5 to 7 removed
+  std::size_t sliver_moves = 0, sliver_collapses = 0, sliver_steiner_points = 0;
 
   /// One line per step, as also put in `Mesh_result_3::notices`.
   std::vector<std::string> lines() const
@@ -156,7 +161,9 @@ struct Revised_delaunay_report
     if(slivers_eliminated)
       l.push_back("slivers: min dihedral " + std::to_string(min_dihedral_before) + " -> " +
                   std::to_string(min_dihedral_after) + " deg, tets < 5 deg " + s(below_5_before) + " -> " +
-                  s(below_5_after) + ", < 10 deg " + s(below_10_before) + " -> " + s(below_10_after));
+                  s(below_5_after) + ", < 10 deg " + s(below_10_before) + " -> " + s(below_10_after) + "; " +
+                  s(sliver_flips) + " flips, " + s(sliver_edge_removals) + " edge removals, " + s(sliver_moves) +
+                  " moves, " + s(sliver_collapses) + " collapses, " + s(sliver_steiner_points) + " Steiner points");
     return l;
   }
 };
@@ -268,6 +275,7 @@ private:
     Surface_optimization_options so;
     so.mode = m_options.surface_mode;
     so.target_edge_length = m_h;
+    so.remesh_ratio = m_options.remesh_ratio;
     Surface_optimization_report sr;
     m_surface = optimize_surface_3(m_input, so, &sr);
     for(const std::string& n : sr.notices)
@@ -616,7 +624,12 @@ private:
       for(Index v : b.vertices)
         protect[v] = true;
     Sliver_options so;
-    eliminate_slivers_3(m_mesh, so, &protect, m_visitor);
+    const Sliver_elimination_report sr = eliminate_slivers_3(m_mesh, so, &protect, m_visitor);
+    m_report.sliver_flips = sr.flips_23 + sr.flips_32 + sr.flips_44;
+    m_report.sliver_edge_removals = sr.edge_removals;
+    m_report.sliver_moves = sr.vertex_moves;
+    m_report.sliver_collapses = sr.collapses;
+    m_report.sliver_steiner_points = sr.steiner_points;
     tag_boundary();
     m_report.slivers_eliminated = true;
     dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);

@@ -1,5 +1,5 @@
-// Topological flips (2-3, 3-2, 4-4) on the flat arrays of a
-// Tetrahedral_mesh_3, for sliver elimination (paper §3.9).
+// Topological flips (2-3, 3-2, 4-4 and edge removal) on the flat arrays of
+// a Tetrahedral_mesh_3, for sliver elimination (paper §3.9).
 //
 // A flip replaces a few cells by others with the same outer faces. It is
 // accepted only when every new cell is positively oriented by the exact
@@ -406,8 +406,12 @@ enum class Flip_kind
   none,
   flip_23,
   flip_32,
-  flip_44
+  flip_44,
+  edge_removal ///< an interior edge of degree 5 to `max_edge_removal_ring`, its ring re-triangulated
 };
+
+/// Largest ring (edge degree) the edge removal handles: 2(n - 2) new cells.
+constexpr int max_edge_removal_ring = 7;
 
 /*!
  * \brief A flip ready to apply: the cells it removes, the positively
@@ -416,9 +420,9 @@ enum class Flip_kind
 struct Flip_candidate
 {
   Flip_kind kind = Flip_kind::none;
-  std::array<Index, 4> old_cells{};
+  std::array<Index, max_edge_removal_ring> old_cells{};
   int n_old = 0;
-  std::array<std::array<Index, 4>, 4> new_cells{};
+  std::array<std::array<Index, 4>, 2 * (max_edge_removal_ring - 2)> new_cells{};
   int n_new = 0;
   double min_dihedral = -1; ///< worst min dihedral (radians) of the new cells
   double max_edge_sd = 0;   ///< worst edge SD ratio of the new cells
@@ -568,15 +572,158 @@ bool edge_ring(const Sliver_workspace_3<GT>& ws, Index c, Index u, Index v, int 
 }
 
 /*!
+ * The best edge removal of the interior edge (u, v) whose cells and ring
+ * `edge_ring()` gave: the n cells around it become the 2(n - 2) cells
+ * (u, t) and (v, t) over a triangulation t of the ring polygon, the one
+ * whose worst min dihedral is largest, found by dynamic programming over
+ * the polygon's chains (Shewchuk, "Two discrete optimization algorithms for
+ * the topological improvement of tetrahedral meshes"). Every new cell must
+ * be positive (exact): positive cells with the cavity's outer faces tile it.
+ * False when no triangulation has all cells positive and a worst angle above
+ * `reject_at_or_below`.
+ */
+template <class GT>
+bool best_edge_removal(const Sliver_workspace_3<GT>& ws, Index u, Index v, const std::vector<Index>& cells,
+                       const std::vector<Index>& ring, double reject_at_or_below, Flip_candidate& out)
+{
+  const auto& mesh = ws.mesh();
+  const int n = static_cast<int>(ring.size());
+  if(n < 3 || n > max_edge_removal_ring)
+    return false;
+  // The orientation of the old cell {u, v, r0, r1} as a permutation of
+  // (u, r0, r1, v) tells which way the ring turns around the edge, hence
+  // how the new cells (u, ri, rk, rj) and (v, ri, rk, rj), i < k < j, are
+  // written positively.
+  bool even = true;
+  {
+    std::array<Index, 4> t = mesh.cells[cells[0]];
+    const std::array<Index, 4> want{u, ring[0], ring[1], v};
+    for(int i = 0; i < 4; ++i)
+      for(int j = i; j < 4; ++j)
+        if(t[j] == want[i])
+        {
+          if(j != i)
+          {
+            std::swap(t[i], t[j]);
+            even = !even;
+          }
+          break;
+        }
+  }
+  auto cell_pair = [&](int i, int k, int j, std::array<Index, 4>& cu, std::array<Index, 4>& cv) {
+    if(even)
+    {
+      cu = {u, ring[i], ring[k], ring[j]};
+      cv = {v, ring[k], ring[i], ring[j]};
+    }
+    else
+    {
+      cu = {u, ring[k], ring[i], ring[j]};
+      cv = {v, ring[i], ring[k], ring[j]};
+    }
+  };
+  constexpr int N = max_edge_removal_ring;
+  // Worst angle of the cell pair on triangle (i, k, j); -1 if not positive
+  // or not better than the bar.
+  std::array<double, N * N * N> pair_q;
+  pair_q.fill(-2); // not computed
+  auto triangle_q = [&](int i, int k, int j) {
+    double& q = pair_q[(i * N + k) * N + j];
+    if(q > -2)
+      return q;
+    std::array<Index, 4> cu, cv;
+    cell_pair(i, k, j, cu, cv);
+    q = 10;
+    for(const auto* c : {&cu, &cv})
+    {
+      const auto &p0 = mesh.points[(*c)[0]], &p1 = mesh.points[(*c)[1]], &p2 = mesh.points[(*c)[2]],
+                 &p3 = mesh.points[(*c)[3]];
+      if(!ws.positive(p0, p1, p2, p3))
+      {
+        q = -1;
+        break;
+      }
+      q = std::min(q, tet_quality(p0, p1, p2, p3).min_dihedral);
+      if(q <= reject_at_or_below)
+      {
+        q = -1;
+        break;
+      }
+    }
+    return q;
+  };
+  // best[i][j]: the best worst angle over the triangulations of the chain
+  // ring[i..j] closed by the diagonal (i, j); split[i][j] its apex.
+  std::array<std::array<double, N>, N> best;
+  std::array<std::array<int, N>, N> split;
+  for(int i = 0; i + 1 < n; ++i)
+    best[i][i + 1] = 10;
+  for(int len = 2; len < n; ++len)
+    for(int i = 0; i + len < n; ++i)
+    {
+      const int j = i + len;
+      best[i][j] = -1;
+      split[i][j] = -1;
+      for(int k = i + 1; k < j; ++k)
+      {
+        const double sub = std::min(best[i][k], best[k][j]);
+        if(sub <= best[i][j])
+          continue;
+        const double q = std::min(sub, triangle_q(i, k, j));
+        if(q > best[i][j])
+        {
+          best[i][j] = q;
+          split[i][j] = k;
+        }
+      }
+    }
+  if(!(best[0][n - 1] > reject_at_or_below) || best[0][n - 1] < 0)
+    return false;
+  // Unfold the splits into the new cells.
+  out.n_new = 0;
+  double worst_sd = 0;
+  std::array<std::pair<int, int>, N> stack;
+  int top = 0;
+  stack[top++] = {0, n - 1};
+  while(top > 0)
+  {
+    const auto [i, j] = stack[--top];
+    if(j - i < 2)
+      continue;
+    const int k = split[i][j];
+    std::array<Index, 4> cu, cv;
+    cell_pair(i, k, j, cu, cv);
+    for(const auto* c : {&cu, &cv})
+    {
+      out.new_cells[out.n_new++] = *c;
+      const auto& t = *c;
+      worst_sd = std::max(worst_sd, tet_quality(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]],
+                                                mesh.points[t[3]]).edge_sd);
+    }
+    stack[top++] = {i, k};
+    stack[top++] = {k, j};
+  }
+  out.kind = n == 3 ? Flip_kind::flip_32 : n == 4 ? Flip_kind::flip_44 : Flip_kind::edge_removal;
+  out.n_old = n;
+  std::copy(cells.begin(), cells.end(), out.old_cells.begin());
+  out.min_dihedral = best[0][n - 1];
+  out.max_edge_sd = worst_sd;
+  return true;
+}
+
+/*!
  * \brief The best flip removing cell `c`: every 2-3 flip across one of its
  * interior facets, every 3-2 flip of one of its edges of degree 3 and every
- * 4-4 flip (both diagonals) of one of its edges of degree 4. Returns the
+ * 4-4 flip (both diagonals) of one of its edges of degree 4, and the best
+ * edge removal of each of its interior edges of degree 5 to
+ * `max_edge_removal_ring` (if `allow_edge_removal`). Returns the
  * candidate whose worst new cell has the largest min dihedral (first one on
  * ties); its `kind` is `none` when no flip is possible.
  */
 template <class GT>
 Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_23, bool allow_32, bool allow_44,
-                         std::vector<Index>& scratch_cells, std::vector<Index>& scratch_ring)
+                         std::vector<Index>& scratch_cells, std::vector<Index>& scratch_ring,
+                         bool allow_edge_removal = true)
 {
   const auto& mesh = ws.mesh();
   Flip_candidate best, cand;
@@ -614,7 +761,7 @@ Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_2
     for(const auto& e : tet_edge_vertices)
     {
       const Index u = t[e[0]], v = t[e[1]];
-      if(!edge_ring(ws, c, u, v, 4, scratch_cells, scratch_ring))
+      if(!edge_ring(ws, c, u, v, allow_edge_removal ? max_edge_removal_ring : 4, scratch_cells, scratch_ring))
         continue;
       const auto& r = scratch_ring;
       if(scratch_cells.size() == 3 && allow_32)
@@ -630,6 +777,15 @@ Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_2
           const std::array<Index, 4> tuples[4] = {{a, cc, b, u}, {a, cc, b, v}, {a, cc, d, u}, {a, cc, d, v}};
           consider(scratch_cells.data(), 4, tuples, 4, Flip_kind::flip_44);
         }
+      else if(scratch_cells.size() >= 5 && allow_edge_removal)
+      {
+        double old_min = 10;
+        for(Index k : scratch_cells)
+          old_min = std::min(old_min, ws.min_dihedral(k));
+        const double bar = std::max(old_min, best.kind == Flip_kind::none ? -1 : best.min_dihedral);
+        if(best_edge_removal(ws, u, v, scratch_cells, scratch_ring, bar, cand))
+          best = cand;
+      }
     }
   return best;
 }

@@ -56,6 +56,7 @@ struct Vertex_move_options
 {
   bool smoothing = true;
   bool perturbation = true;
+  bool gradient = true; ///< steps up the gradient of the worst cells' angle
   int perturbation_trials = 8;
   /// A move must raise the star's worst min dihedral by more than this
   /// (radians, ~0.006°): smaller gains are not worth the work.
@@ -141,6 +142,56 @@ bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_optio
       for(double s : {0.3, 0.15, 0.06, 0.02, 0.005})
         trials.push_back({x[0] - n[0] / nn * s * shortest, x[1] - n[1] / nn * s * shortest,
                           x[2] - n[2] / nn * s * shortest});
+  }
+  if(options.gradient)
+  {
+    // Up the gradient of the worst cells' min dihedral (finite differences;
+    // the min over a cell's six angles is smooth where one angle is the
+    // smallest): along the worst cell's own gradient and along the sum of
+    // the unit gradients of the cells within ~1 degree of it, by a few
+    // step lengths. Random directions rarely raise a max-min objective
+    // held by several cells at once.
+    const double delta = 1e-5 * shortest;
+    auto gradient = [&](Index c) {
+      std::array<Point_3, 4> q;
+      int iv = 0;
+      for(int i = 0; i < 4; ++i)
+      {
+        q[i] = mesh.points[mesh.cells[c][i]];
+        if(mesh.cells[c][i] == v)
+          iv = i;
+      }
+      const double f0 = ws.min_dihedral(c);
+      qm::Vec3 g{0, 0, 0};
+      for(int a = 0; a < 3; ++a)
+      {
+        qm::Vec3 y = x;
+        y[a] += delta;
+        q[iv] = Point_3(y[0], y[1], y[2]);
+        g[a] = (tet_quality(q[0], q[1], q[2], q[3]).min_dihedral - f0) / delta;
+      }
+      return g;
+    };
+    qm::Vec3 sum{0, 0, 0};
+    std::array<qm::Vec3, 2> directions{gradient(worst_cell), qm::Vec3{0, 0, 0}};
+    for(std::size_t k = 0; k < star.size() && k < 6 && ws.min_dihedral(star[k]) < old_worst + 0.0175; ++k)
+    {
+      const qm::Vec3 g = k == 0 ? directions[0] : gradient(star[k]);
+      const double gn = qm::norm(g);
+      if(gn > 0)
+        for(int a = 0; a < 3; ++a)
+          sum[a] += g[a] / gn;
+    }
+    directions[1] = sum;
+    for(const qm::Vec3& d : directions)
+    {
+      const double dn = qm::norm(d);
+      if(!(dn > 0))
+        continue;
+      for(double s : {0.2, 0.1, 0.05, 0.025, 0.012, 0.006})
+        trials.push_back({x[0] + d[0] / dn * s * shortest, x[1] + d[1] / dn * s * shortest,
+                          x[2] + d[2] / dn * s * shortest});
+    }
   }
   if(options.perturbation)
     for(int k = 0; k < options.perturbation_trials; ++k)
