@@ -14,8 +14,9 @@
 // the revised mesher's).
 //
 // BM_revised_remesh is the revised mesher on the surface remeshed to the
-// granularity (--surface remesh; input vertices and facets not kept, as with
-// Mesh_3), BM_mesh_3_vs_remesh Mesh_3 at its tet count.
+// granularity, with graded layers (--surface remesh --graded-layers; input
+// vertices and facets not kept, as with Mesh_3), BM_mesh_3_vs_remesh Mesh_3
+// at its tet count.
 //
 // Run:   bench_revised_vs_mesh_3 --benchmark_counters_tabular=true
 // Size mapping check (Mesh_3 over a range of cell-size factors, tets_ratio):
@@ -67,8 +68,9 @@ struct Revised_run
 // The revised mesher's time and size per (input, g), for the ratios. Filled
 // by BM_revised; measured on demand when a peer runs without it (a filter).
 // Keyed by (input, g, remesh): `remesh` runs the revised mesher on the
-// surface remeshed to the granularity (--surface remesh), as Mesh_3 also
-// resamples the surface; the others keep it (--surface none, the default).
+// surface remeshed to the granularity with graded layers (--surface remesh
+// --graded-layers), as Mesh_3 also resamples the surface; the others keep
+// it (--surface none, the default).
 using Run_key = std::tuple<int, int, bool>;
 std::map<Run_key, Revised_run>& revised_runs()
 {
@@ -81,7 +83,10 @@ Mesh_result_3<> mesh_revised(int in, int g, bool remesh)
   Revised_delaunay_options o;
   o.granularity = g;
   if(remesh)
+  {
     o.surface_mode = Surface_mode::remesh;
+    o.graded_layers = true;
+  }
   return revised_delaunay_mesh_3(input(in), o);
 }
 

@@ -46,6 +46,8 @@ const char* usage =
     "revised Delaunay (paper §3):\n"
     "  --surface M            none | refine | simplify | auto | remesh: surface optimization to h (default: none)\n"
     "  --lattice L            cubic | bcc: preset interior points (default: bcc)\n"
+    "  --remesh-ratio R       with --surface remesh: surface edges of R * h (default: 0.35)\n"
+    "  --graded-layers        interior points in layers under the surface, spacing growing to h / 2\n"
     "  --jitter X             random disarrangement of the interior points, X relative to the bbox (paper: 1e-4; default: 0)\n"
     "  --predicates P         exact | inexact (default: exact)\n"
     "  --location L           walk | grid (default: walk)\n"
@@ -95,6 +97,15 @@ Options parse(int argc, char** argv)
       o.quiet = true;
     else if(a == "--surface")
       o.revised.surface_mode = surface_mode_from_string(value());
+    else if(a == "--remesh-ratio")
+    {
+      const double x = rd_cli::parse_double(a, value());
+      if(!(x > 0))
+        throw Input_error(Input_error_kind::invalid_parameter, "--remesh-ratio must be > 0");
+      o.revised.remesh_ratio = x;
+    }
+    else if(a == "--graded-layers")
+      o.revised.graded_layers = true;
     else if(a == "--lattice")
     {
       const std::string v = value();

@@ -169,6 +169,49 @@ TEST(RevisedDelaunay, SimplifiedFemurPatchesAroundABorderEdge)
     expect_conforming_boundary("simplified femur", simplified, g, 0.0);
 }
 
+// Graded layers under the surface: the elephant keeps every facet and
+// vertex, with a min dihedral of at least 14 degrees (11.3 without them).
+TEST(RevisedDelaunay, GradedLayersRaiseTheElephantsMinDihedral)
+{
+  Revised_delaunay_options o;
+  o.granularity = 10;
+  o.graded_layers = true;
+  Revised_delaunay_report rep;
+  const auto r = revised_delaunay_mesh_3(surface("elephant"), o, &rep);
+  ASSERT_EQ(r.status, Mesh_status::success);
+  EXPECT_GT(rep.points_layers, 0u);
+  const Quality_report q = quality(r, surface("elephant"));
+  EXPECT_TRUE(q.validity.is_valid());
+  EXPECT_EQ(q.input_facets_preserved, q.input_facets);
+  EXPECT_EQ(q.input_vertices_preserved, q.input_vertices);
+  EXPECT_LT(q.volume_error, 1e-9);
+  EXPECT_GE(q.min_dihedral, 14.0);
+}
+
+// The surface remeshed to the granularity (as Mesh_3 resamples it) and the
+// graded layers: femur at g = 10 with no tet under 12 degrees, a closed
+// boundary within 2% of the input's volume and 2% of its diagonal.
+TEST(RevisedDelaunay, RemeshedFemurWithGradedLayers)
+{
+  Revised_delaunay_options o;
+  o.granularity = 10;
+  o.surface_mode = Surface_mode::remesh;
+  o.graded_layers = true;
+  Revised_delaunay_report rep;
+  const auto r = revised_delaunay_mesh_3(surface("femur"), o, &rep);
+  ASSERT_EQ(r.status, Mesh_status::success);
+  EXPECT_EQ(rep.surface_applied.rfind("remesh (7798 -> ", 0), 0u) << rep.surface_applied;
+  const Quality_report q = compute_quality_3(r.mesh, &surface("femur")); // with the Hausdorff distance
+  EXPECT_TRUE(q.validity.is_valid());
+  EXPECT_TRUE(q.validity.boundary_is_closed_manifold());
+  EXPECT_EQ(q.validity.boundary_facets, rep.surface_facets); // the remeshed surface, facet for facet
+  EXPECT_TRUE(rep.boundary_is_surface);
+  EXPECT_LT(q.volume_error, 0.02);
+  EXPECT_LT(q.hausdorff_over_diagonal, 0.02);
+  EXPECT_GE(q.min_dihedral, 12.0);
+  EXPECT_EQ(q.slivers_min_dihedral_below_10, 0u);
+}
+
 TEST(RevisedDelaunay, DeterministicAndReportsInNotices)
 {
   const Surface_mesh_3& s = surface("sphere");

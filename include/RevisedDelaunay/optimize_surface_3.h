@@ -495,16 +495,55 @@ inline double largest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index
 /// Triangles with a larger angle (degrees) are caps to the remeshing.
 constexpr double cap_angle = 150.0;
 
+/*!
+ * The smallest interior angle (degrees) between two adjacent faces of a
+ * closed, outward-oriented surface: 180 where it is flat, small at a sharp
+ * ridge or a near fold. Every tet at an edge lies in the solid's wedge
+ * there, so no tet mesh keeping the surface has a smaller-angled tet than
+ * this bound allows (scripts/dihedral_bound.py computes the same).
+ */
+inline double smallest_interior_angle(const Surface_mesh_3& tm)
+{
+  using Vector = Surface_mesh_3::Point::R::Vector_3;
+  double smallest = 360;
+  for(auto e : tm.edges())
+  {
+    const auto h = tm.halfedge(e);
+    if(tm.is_border(e))
+      continue;
+    const auto& p = tm.point(tm.source(h));
+    const auto& q = tm.point(tm.target(h));
+    const auto& a = tm.point(tm.target(tm.next(h)));
+    const auto& b = tm.point(tm.target(tm.next(tm.opposite(h))));
+    const Vector edge = q - p;
+    const double ee = edge.squared_length();
+    if(!(ee > 0))
+      return 0;
+    // Components of pa and pb across the edge; the angle between them,
+    // reflex when b is on the outer side of face (p, q, a).
+    const Vector u = (a - p) - edge * (((a - p) * edge) / ee);
+    const Vector v = (b - p) - edge * (((b - p) * edge) / ee);
+    double angle = std::atan2(std::sqrt(CGAL::cross_product(u, v).squared_length()), u * v) * 180.0 / CGAL_PI;
+    if(CGAL::cross_product(q - p, a - p) * (b - p) > 0)
+      angle = 360.0 - angle;
+    smallest = std::min(smallest, angle);
+  }
+  return smallest;
+}
+
 /// CGAL's isotropic remeshing of the whole surface to edges of `target`;
 /// if the result is not sound (thin parts self-intersect when the edges are
-/// long for them) or changes the volume by more than `max_volume_change`,
-/// shorter edges are tried (x 0.7, up to 4 times). Returns the edge length
-/// used, 0 (and `tm` left alone) if all fail.
+/// long for them), changes the volume by more than `max_volume_change` or
+/// has a near fold (two adjacent faces at an interior angle under 15
+/// degrees, or under the input's smallest if that is smaller: every tet at
+/// the fold would be a sliver), shorter edges are tried (x 0.7, up to 4
+/// times). Returns the edge length used, 0 (and `tm` left alone) if all fail.
 inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, double max_volume_change,
                              std::vector<std::string>& notices)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   const double volume = CGAL::to_double(PMP::volume(tm));
+  const double fold = std::min(15.0, smallest_interior_angle(tm));
   for(int attempt = 0; attempt < 5; ++attempt, target *= 0.7)
   {
     Surface_mesh_3 candidate = tm;
@@ -531,6 +570,12 @@ inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, 
       const double change = CGAL::to_double(PMP::volume(candidate)) / volume - 1.0;
       if(!(std::abs(change) <= max_volume_change))
         defect = "change its volume by " + format_length(100.0 * change) + "%";
+    }
+    if(defect.empty())
+    {
+      const double angle = smallest_interior_angle(candidate);
+      if(angle < fold)
+        defect = "fold: two adjacent faces at " + format_length(angle) + " degrees";
     }
     if(defect.empty())
     {

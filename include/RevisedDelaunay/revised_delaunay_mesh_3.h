@@ -18,6 +18,7 @@
 #include <RevisedDelaunay/internal/preset_points.h>
 #include <RevisedDelaunay/internal/quality_measures.h>
 #include <RevisedDelaunay/internal/radial_filter.h>
+#include <RevisedDelaunay/internal/graded_layers.h>
 #if __has_include(<RevisedDelaunay/eliminate_slivers_3.h>)
 #include <RevisedDelaunay/eliminate_slivers_3.h>
 #define REVISED_DELAUNAY_HAS_SLIVER_ELIMINATION 1
@@ -80,6 +81,10 @@ struct Revised_delaunay_options
   Predicates predicates = Predicates::exact;
   Location location = Location::walk;
   Visibility visibility = Visibility::automatic;
+  /// Beyond §3.4: layers of interior points under the surface, their spacing
+  /// growing from the surface's edge length to h / 2
+  /// (internal/graded_layers.h).
+  bool graded_layers = false;
   /// §3.6: drop interior points closer to the surface than this fraction of h.
   double surface_margin = 0.3;
   /// Drop interior points inside a surface facet's diametral ball scaled by
@@ -98,6 +103,7 @@ struct Revised_delaunay_report
 {
   // §3.2
   std::string surface_applied = "none";
+  std::size_t points_layers = 0; ///< interior points of the graded layers
   std::size_t surface_vertices = 0, surface_facets = 0;
   double spacing = 0; ///< h
   // §3.4 - 3.6
@@ -145,7 +151,7 @@ struct Revised_delaunay_report
                 " facets), h = " + std::to_string(spacing));
     l.push_back("preset points: " + s(points_preset) + ", inside " + s(points_inside) + ", dropped by margin " +
                 s(points_dropped_margin) + ", by facet protection " + s(points_dropped_protection) +
-                ", by recovery " + s(points_dropped_recovery));
+                ", by recovery " + s(points_dropped_recovery) + "; graded layers " + s(points_layers));
     l.push_back("inserted: " + s(surface_points_inserted) + " surface points, " + s(interior_points_inserted) +
                 " of " + s(interior_points_offered) + " interior points, " + s(points_failed) + " failed");
     l.push_back("lost vertices: " + s(lost_vertices) + ", re-inserted " + s(lost_reinserted) +
@@ -311,6 +317,13 @@ private:
     m_report.points_inside = counts.inside;
     m_report.points_dropped_margin = counts.margin;
     m_report.points_dropped_protection = counts.protection;
+    if(m_options.graded_layers)
+    {
+      const std::vector<Point_3> layers =
+          graded_layer_points(*m_oracle, m_surface, m_h, m_interior, m_options.facet_protection);
+      m_report.points_layers = layers.size();
+      m_interior.insert(m_interior.end(), layers.begin(), layers.end());
+    }
     return !m_visitor.should_stop();
   }
 
