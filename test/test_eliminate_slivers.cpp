@@ -265,6 +265,20 @@ TEST(SliverFlips, EdgeRemovalReplacesADegreeSixEdge)
     std::vector<Index> ring_cells, ring;
     ASSERT_TRUE(internal::edge_ring(ws, 0, 0, 1, internal::max_edge_removal_ring, ring_cells, ring));
     ASSERT_EQ(ring.size(), 6u);
+    // Both turning directions of the ring (the parity of the stored cells).
+    internal::Flip_candidate mirrored;
+    std::vector<Index> cells_vu, ring_vu;
+    ASSERT_TRUE(internal::edge_ring(ws, 0, 1, 0, internal::max_edge_removal_ring, cells_vu, ring_vu));
+    ASSERT_TRUE(internal::best_edge_removal(ws, 1, 0, cells_vu, ring_vu, -1, mirrored));
+    EXPECT_NEAR(internal::qm::to_degrees(mirrored.min_dihedral), 26.77, 0.01);
+    // best_flip with only the edge removal allowed finds it from a cell of
+    // the ring (here two 2-3 flips reach the same optimum, so the full
+    // elimination below need not pick it).
+    std::vector<Index> scratch_cells, scratch_ring;
+    const internal::Flip_candidate via_best_flip =
+        internal::best_flip(ws, 0, false, false, false, scratch_cells, scratch_ring, true);
+    EXPECT_EQ(via_best_flip.kind, internal::Flip_kind::edge_removal);
+    EXPECT_NEAR(internal::qm::to_degrees(via_best_flip.min_dihedral), 26.77, 0.01);
     internal::Flip_candidate f;
     ASSERT_TRUE(internal::best_edge_removal(ws, 0, 1, ring_cells, ring, -1, f));
     EXPECT_EQ(f.kind, internal::Flip_kind::edge_removal);
@@ -291,11 +305,13 @@ TEST(SliverFlips, EdgeRemovalReplacesADegreeSixEdge)
   o.smoothing = o.perturbation = o.steiner_points = o.collapses = false;
   o.min_dihedral_deg = 40;
   Mesh with = make_mesh(pts, cells), without = make_mesh(pts, cells);
-  check_elimination(with, o);
+  o.edge_removal = true;
+  const auto rw = check_elimination(with, o);
+  EXPECT_GT(rw.flips_23 + rw.edge_removals, 0u);
+  EXPECT_GT(min_dihedral_deg(with), 19.11);
   o.edge_removal = false;
   const auto r = check_elimination(without, o);
   EXPECT_EQ(r.edge_removals, 0u);
-  EXPECT_GT(min_dihedral_deg(with), 19.11);
 }
 
 TEST(SliverFlips, NoFlipWhenNothingImproves)
@@ -346,7 +362,7 @@ TEST(SliverCollapses, FreeVertexNextToAFaceIsCollapsed)
   std::vector<Mesh::Cell> cells = {{1, 2, 3, 4}, {0, 3, 2, 4}, {0, 1, 3, 4}, {0, 2, 1, 4}};
   Mesh m = make_mesh(pts, cells);
   Sliver_options o;
-  o.flips = o.smoothing = o.perturbation = o.steiner_points = false;
+  o.flips = o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = false;
   const double before = min_dihedral_deg(m);
   ASSERT_LT(before, 1.0);
   const auto r = check_elimination(m, o);

@@ -469,6 +469,7 @@ TEST(OptimizeSurface, RemeshFemurRemovesItsCapsAndStaysSound)
   };
   double largest_in = 0, largest_out = 0;
   EXPECT_EQ(caps(input, largest_in), 115u);
+  EXPECT_NEAR(largest_in, 178.6, 0.1);
   EXPECT_LE(caps(out, largest_out), 2u);
   EXPECT_LT(largest_out, 160.0);
   o.remesh_ratio = 0;

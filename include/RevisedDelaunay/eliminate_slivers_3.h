@@ -297,7 +297,7 @@ private:
   bool try_moves(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r, bool& limited)
   {
     limited = false;
-    if(!m_options.smoothing && !m_options.perturbation)
+    if(!m_options.smoothing && !m_options.perturbation && !m_options.gradient_moves)
       return false;
     bool moved = false;
     const auto t = ws.mesh().cells[c];

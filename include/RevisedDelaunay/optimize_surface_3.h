@@ -518,11 +518,13 @@ inline double smallest_interior_angle(const Surface_mesh_3& tm)
     const Vector edge = q - p;
     const double ee = edge.squared_length();
     if(!(ee > 0))
-      return 0;
+      continue; // a degenerate edge: the input checks report those
     // Components of pa and pb across the edge; the angle between them,
     // reflex when b is on the outer side of face (p, q, a).
     const Vector u = (a - p) - edge * (((a - p) * edge) / ee);
     const Vector v = (b - p) - edge * (((b - p) * edge) / ee);
+    if(!(u.squared_length() > 0) || !(v.squared_length() > 0))
+      continue;
     double angle = std::atan2(std::sqrt(CGAL::cross_product(u, v).squared_length()), u * v) * 180.0 / CGAL_PI;
     if(CGAL::cross_product(q - p, a - p) * (b - p) > 0)
       angle = 360.0 - angle;
@@ -539,7 +541,7 @@ inline double smallest_interior_angle(const Surface_mesh_3& tm)
 /// the fold would be a sliver), shorter edges are tried (x 0.7, up to 4
 /// times). Returns the edge length used, 0 (and `tm` left alone) if all fail.
 inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, double max_volume_change,
-                             std::vector<std::string>& notices)
+                             std::size_t max_faces, std::vector<std::string>& notices)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   const double volume = CGAL::to_double(PMP::volume(tm));
@@ -564,7 +566,10 @@ inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, 
                                                         0.5 * target);
       candidate.collect_garbage();
     }
-    std::string defect = surface_defect(candidate);
+    std::string defect = candidate.number_of_faces() > max_faces
+                             ? "too fine: " + std::to_string(candidate.number_of_faces()) + " faces (max_faces " +
+                                   std::to_string(max_faces) + ")"
+                             : surface_defect(candidate);
     if(defect.empty())
     {
       const double change = CGAL::to_double(PMP::volume(candidate)) / volume - 1.0;
@@ -674,7 +679,8 @@ inline Surface_mesh_3 optimize_surface_3(const Surface_mesh_3& input, const Surf
                           "surface remeshing needs a positive remesh_ratio and at least one iteration");
       const std::size_t before = out.number_of_faces();
       const double used =
-          internal::remesh_surface(out, target, options.remesh_iterations, options.max_volume_change, r.notices);
+          internal::remesh_surface(out, target, options.remesh_iterations, options.max_volume_change,
+                                   options.max_faces, r.notices);
       if(used > 0)
         r.applied = "remesh (" + std::to_string(before) + " -> " + std::to_string(out.number_of_faces()) +
                     " faces, edges of " + internal::format_length(used) + ")";

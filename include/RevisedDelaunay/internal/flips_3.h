@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -723,7 +724,7 @@ bool best_edge_removal(const Sliver_workspace_3<GT>& ws, Index u, Index v, const
 template <class GT>
 Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_23, bool allow_32, bool allow_44,
                          std::vector<Index>& scratch_cells, std::vector<Index>& scratch_ring,
-                         bool allow_edge_removal = true)
+                         bool allow_edge_removal = false)
 {
   const auto& mesh = ws.mesh();
   Flip_candidate best, cand;
@@ -757,7 +758,7 @@ Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_2
       const Index olds[2] = {c, n};
       consider(olds, 2, tuples, 3, Flip_kind::flip_23);
     }
-  if(allow_32 || allow_44)
+  if(allow_32 || allow_44 || allow_edge_removal)
     for(const auto& e : tet_edge_vertices)
     {
       const Index u = t[e[0]], v = t[e[1]];

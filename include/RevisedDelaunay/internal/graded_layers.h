@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -42,9 +43,9 @@ struct Graded_layer_options
  * inward normal of v at depth d_k, with spacing s_k = e_v growth^k (e_v
  * the mean length of the edges at v) and d_k = d_{k-1} + depth_ratio s_k,
  * while s_k < last_spacing h (none where the surface is as coarse as that). Points are kept in order (vertex by vertex,
- * layer by layer: deterministic) when they are strictly inside, far enough
- * from the surface and from the points kept before (`existing` first: the
- * lattice), and outside every facet's protecting ball (`radial_filter`).
+ * layer by layer: deterministic) when they are strictly inside and outside
+ * every facet's protecting ball (`radial_filter`), and far enough from the
+ * surface and from the points kept before (`existing` first: the lattice).
  */
 template <class TriangleMesh, class GT, class Point_3>
 std::vector<Point_3> graded_layer_points(const AABB_inside_oracle_3<TriangleMesh, GT>& oracle,
@@ -72,6 +73,8 @@ std::vector<Point_3> graded_layer_points(const AABB_inside_oracle_3<TriangleMesh
       continue;
     const Vector_3 normal = PMP::compute_vertex_normal(v, surface);
     const double e = sum / n;
+    if(!(e > 0) || !(options.growth > 1))
+      continue; // coincident vertices, or layers that would never end
     double depth = 0;
     for(double s = e * options.growth; s < options.last_spacing * h; s *= options.growth)
     {
@@ -90,7 +93,8 @@ std::vector<Point_3> graded_layer_points(const AABB_inside_oracle_3<TriangleMesh
   {
     std::size_t operator()(const std::array<std::int64_t, 3>& k) const
     {
-      return std::size_t(k[0] * 73856093) ^ std::size_t(k[1] * 19349663) ^ std::size_t(k[2] * 83492791);
+      return std::size_t(std::uint64_t(k[0]) * 73856093u) ^ std::size_t(std::uint64_t(k[1]) * 19349663u) ^
+             std::size_t(std::uint64_t(k[2]) * 83492791u);
     }
   };
   std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::array<double, 3>>, Key_hash> grid;
@@ -117,23 +121,31 @@ std::vector<Point_3> graded_layer_points(const AABB_inside_oracle_3<TriangleMesh
   for(const Point_3& p : existing)
     add(p);
 
-  std::vector<Point_3> spaced;
-  std::vector<Candidate> kept_candidates;
+  // The inside test and the facet protection of §3.6 first (one batch: the
+  // filter prepares its protecting radius once), so that a point they drop
+  // never blocks its neighbours; then the depth and the spacing.
+  std::vector<Point_3> points;
+  points.reserve(candidates.size());
+  for(const Candidate& c : candidates)
+    points.push_back(c.p);
+  Radial_filter_counts counts;
+  const std::vector<Point_3> inside = radial_filter(oracle, surface, points, 0.0, protect_scale, counts);
+  std::vector<Point_3> kept;
+  std::size_t next = 0; // radial_filter keeps the order: walk both lists together
   for(const Candidate& c : candidates)
   {
-    if(near(c.p, options.min_distance_ratio * c.spacing))
+    if(next == inside.size() || !(inside[next] == c.p))
       continue;
-    if(oracle(c.p) != CGAL::ON_BOUNDED_SIDE)
+    ++next;
+    if(near(c.p, options.min_distance_ratio * c.spacing))
       continue;
     const double d2 = CGAL::to_double(oracle.squared_distance(c.p));
     if(d2 < options.min_depth_ratio * options.min_depth_ratio * c.depth * c.depth)
       continue;
     add(c.p);
-    spaced.push_back(c.p);
+    kept.push_back(c.p);
   }
-  // The facet protection (and the inside test again: cheap) of §3.6.
-  Radial_filter_counts counts;
-  return radial_filter(oracle, surface, spaced, 0.0, protect_scale, counts);
+  return kept;
 }
 
 } // namespace internal

@@ -182,7 +182,7 @@ bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_optio
         for(int a = 0; a < 3; ++a)
           sum[a] += g[a] / gn;
     }
-    directions[1] = sum;
+    directions[1] = sum; // the worst cell's own direction if it is alone
     for(const qm::Vec3& d : directions)
     {
       const double dn = qm::norm(d);
