@@ -157,13 +157,17 @@ void revised(benchmark::State& state, bool remesh)
   double seconds = 0, tets = 0;
   state.SetLabel(input_name[in]);
   Mesh_result_3<> r;
+  double total = 0;
   for(auto _ : state)
   {
     const auto start = std::chrono::steady_clock::now();
     r = mesh_revised(in, g, remesh);
-    seconds = seconds_since(start);
-    state.SetIterationTime(seconds);
+    const double t = seconds_since(start);
+    total += t;
+    state.SetIterationTime(t);
   }
+  // The ratios take the mean over the iterations (the mesh is the same).
+  seconds = state.iterations() > 0 ? total / double(state.iterations()) : 0;
   tets = double(r.mesh.cells.size());
   revised_runs()[Run_key{in, g, remesh}] = Revised_run{seconds, tets};
   set_quality(state, r.mesh, input(in), seconds);
@@ -264,12 +268,19 @@ void inputs_and_granularities(benchmark::internal::Benchmark* b)
   b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 }
 
-// Femur at g = 10, 20, 40, for the remeshed-surface pair.
+// Femur at g = 10, 20, 40, for the remeshed-surface pair: Mesh_3 once (it
+// takes 8-15 s), the revised mesher three times (about 1 s each), since a
+// single run of it varies by a third on a shared machine.
 void femur_granularities(benchmark::internal::Benchmark* b)
 {
   for(int g : {10, 20, 40})
     b->Args({0, g});
   b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+void femur_granularities_3(benchmark::internal::Benchmark* b)
+{
+  femur_granularities(b);
+  b->Iterations(3);
 }
 
 // The size-independent peers (TetGen, traditional) once per input; the g
@@ -285,7 +296,7 @@ void inputs_only(benchmark::internal::Benchmark* b)
 
 BENCHMARK(BM_revised)->Apply(inputs_and_granularities);
 BENCHMARK(BM_mesh_3)->Apply(inputs_and_granularities);
-BENCHMARK(BM_revised_remesh)->Apply(femur_granularities);
+BENCHMARK(BM_revised_remesh)->Apply(femur_granularities_3);
 BENCHMARK(BM_mesh_3_vs_remesh)->Apply(femur_granularities);
 BENCHMARK(BM_space)->Apply(inputs_and_granularities);
 BENCHMARK(BM_traditional)->Apply(inputs_only);

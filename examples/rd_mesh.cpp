@@ -47,6 +47,7 @@ const char* usage =
     "  --surface M            none | refine | simplify | auto | remesh: surface optimization to h (default: none)\n"
     "  --lattice L            cubic | bcc: preset interior points (default: bcc)\n"
     "  --remesh-ratio R       with --surface remesh: surface edges of R * h (default: 0.35)\n"
+    "  --remesh-iterations N  with --surface remesh: rounds of isotropic remeshing (default: 5)\n"
     "  --graded-layers        interior points in layers under the surface, spacing growing to h / 2\n"
     "  --jitter X             random disarrangement of the interior points, X relative to the bbox (paper: 1e-4; default: 0)\n"
     "  --predicates P         exact | inexact (default: exact)\n"
@@ -103,6 +104,13 @@ Options parse(int argc, char** argv)
       if(!(x > 0))
         throw Input_error(Input_error_kind::invalid_parameter, "--remesh-ratio must be > 0");
       o.revised.remesh_ratio = x;
+    }
+    else if(a == "--remesh-iterations")
+    {
+      const long n = rd_cli::parse_int(a, value());
+      if(n < 1 || n > 100)
+        throw Input_error(Input_error_kind::invalid_parameter, "--remesh-iterations must be in [1, 100]");
+      o.revised.remesh_iterations = int(n);
     }
     else if(a == "--graded-layers")
       o.revised.graded_layers = true;

@@ -24,6 +24,8 @@ rd_mesh_expect_failure(granularity_zero "granularity 0 is out of range" ${d}/cub
 rd_mesh_expect_failure(granularity_huge "granularity 5000 is out of range" ${d}/cube.off --granularity 5000)
 rd_mesh_expect_failure(granularity_not_a_number "expects an integer" ${d}/cube.off --granularity ten)
 rd_mesh_expect_failure(unknown_algorithm "unknown algorithm" ${d}/cube.off --algorithm frontal)
+rd_mesh_expect_failure(remesh_iterations_zero "--remesh-iterations must be in" ${d}/cube.off --algorithm revised
+                       --surface remesh --remesh-iterations 0)
 
 add_test(NAME cli.rd_mesh.unknown_option_prints_usage
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--frobnicate"

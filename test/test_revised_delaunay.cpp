@@ -263,6 +263,86 @@ TEST(RevisedDelaunay, RejectsBadOptions)
   EXPECT_THROW(revised_delaunay_mesh_3(s, o), Input_error);
 }
 
+// The recovery's self-checks on hand-made tetrahedralizations: a
+// bipyramid (two tets on face 0 1 2), then broken on purpose.
+namespace {
+
+internal::Working_mesh<Surface_kernel::Point_3> bipyramid()
+{
+  internal::Working_mesh<Surface_kernel::Point_3> m;
+  m.points = {Surface_kernel::Point_3(0, 0, 0), Surface_kernel::Point_3(1, 0, 0), Surface_kernel::Point_3(0, 1, 0), Surface_kernel::Point_3(0, 0, 1), Surface_kernel::Point_3(0.3, 0.3, -1)};
+  m.cells = {{{0, 1, 2, 3}}, {{1, 0, 2, 4}}};
+  // Neighbour i is across from vertex i; face 0 1 2 is opposite 3 and 4.
+  m.neighbors = {{{no_index, no_index, no_index, 1}},
+                 {{no_index, no_index, no_index, 0}}};
+  m.alive = {1, 1};
+  return m;
+}
+
+} // namespace
+
+TEST(BoundaryRecovery, AdjacencySelfCheckFindsBrokenLinksAndThirdCells)
+{
+  internal::Working_mesh<Surface_kernel::Point_3> m = bipyramid();
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+
+  internal::Working_mesh<Surface_kernel::Point_3> one_way = m;
+  one_way.neighbors[1][3] = no_index; // 0 points at 1, 1 not back
+  EXPECT_GT(internal::adjacency_errors(one_way), 0u);
+
+  internal::Working_mesh<Surface_kernel::Point_3> dead = m;
+  dead.alive[1] = 0; // 0 points at a dead cell
+  EXPECT_GT(internal::adjacency_errors(dead), 0u);
+
+  // A third cell on face 0 1 2, paired with a fourth: two pairs, one face.
+  internal::Working_mesh<Surface_kernel::Point_3> third = m;
+  third.points.push_back(Surface_kernel::Point_3(0.2, 0.2, 2));
+  third.points.push_back(Surface_kernel::Point_3(0.2, 0.2, -2));
+  third.cells.push_back({{0, 1, 2, 5}});
+  third.cells.push_back({{1, 0, 2, 6}});
+  third.neighbors.push_back({{no_index, no_index, no_index, 3}});
+  third.neighbors.push_back({{no_index, no_index, no_index, 2}});
+  third.alive = {1, 1, 1, 1};
+  EXPECT_EQ(internal::adjacency_errors(third), 1u);
+  // The same with the third cell alone, open on that face.
+  third.cells.pop_back();
+  third.neighbors.pop_back();
+  third.alive.pop_back();
+  third.neighbors[2][3] = no_index;
+  EXPECT_EQ(internal::adjacency_errors(third), 1u);
+}
+
+TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
+{
+  const internal::Working_mesh<Surface_kernel::Point_3> m = bipyramid();
+  // Face 0 1 2 is there, 0 3 4 is not, and 0 1 3 is (a hull face).
+  const std::vector<internal::Triple> facets = {internal::sorted_triple(2, 1, 0), internal::sorted_triple(0, 3, 4),
+                                                internal::sorted_triple(3, 1, 0)};
+  EXPECT_EQ(internal::missing_facets(m, facets), std::vector<Index>{1});
+
+  // With face 0 1 2 a surface facet the two cells are two pieces: the seeded
+  // one is outside whatever its test says, the other takes its test.
+  const std::unordered_set<internal::Triple, internal::Triple_hash> surface = {facets[0]};
+  for(const bool test_says_inside : {true, false})
+  {
+    std::size_t components = 0, tested = 0, disagreements = 0;
+    const std::vector<char> inside = internal::classify_cells(
+        m, surface, std::vector<char>{0, 1}, [&](Index) { return test_says_inside; },
+        [](Index) { return 1.0; }, 64, components, tested, disagreements);
+    EXPECT_EQ(components, 2u);
+    EXPECT_EQ(inside, (std::vector<char>{char(test_says_inside), 0}));
+    EXPECT_EQ(tested, 1u); // the seeded piece needs no test
+    EXPECT_EQ(disagreements, 0u);
+  }
+  // Without the facet they are one piece, seeded, so outside.
+  std::size_t components = 0, tested = 0, disagreements = 0;
+  const std::vector<char> inside =
+      internal::classify_cells(m, {}, std::vector<char>{0, 1}, [](Index) { return true; },
+                               [](Index) { return 1.0; }, 64, components, tested, disagreements);
+  EXPECT_EQ(components, 1u);
+  EXPECT_EQ(inside, (std::vector<char>{0, 0}));
+}
+
 TEST(TraditionalDelaunay, ConvexHullOfTheSurfacePoints)
 {
   const Surface_mesh_3& s = surface("elephant");

@@ -122,6 +122,7 @@ public:
 
     Sliver_workspace_3<GT> ws(m_mesh);
     m_dirty.assign(ws.capacity(), 1);
+    m_sd_dirty.assign(ws.capacity(), 1);
     bool cancelled = false;
     // The edge-SD criterion (flips only) in the first pass and the last; the
     // passes between work on the angles alone. Most tets of a thin organ
@@ -133,17 +134,15 @@ public:
       ++r.passes;
       const bool last = pass + 1 == m_options.max_passes;
       if(last && !m_use_sd)
-      {
-        m_use_sd = true;
-        m_dirty.assign(ws.capacity(), 1);
-      }
+        back_to_edge_sd(ws);
       const std::size_t changes = run_pass(ws, r, cancelled);
       if(changes == 0 && m_use_sd)
         break;
-      if(changes == 0 || pass == 0)
+      if(changes == 0)
+        back_to_edge_sd(ws); // angles settled
+      else if(pass == 0)
       {
-        // Angles settled (or the first pass done): on to the other phase.
-        m_use_sd = changes == 0;
+        m_use_sd = false; // first pass done: on to the angles, every cell
         m_dirty.assign(ws.capacity(), 1);
       }
     }
@@ -156,6 +155,17 @@ public:
   }
 
 private:
+  // Only the cells changed nearby since their last try by the edge SD can
+  // flip for it now; the angle-marked ones may also move (random trials).
+  void back_to_edge_sd(const Sliver_workspace_3<GT>& ws)
+  {
+    m_use_sd = true;
+    m_dirty.resize(ws.capacity(), 1);
+    m_sd_dirty.resize(ws.capacity(), 1);
+    for(Index c = 0; c < ws.capacity(); ++c)
+      m_dirty[c] = m_sd_dirty[c] || (ws.is_alive(c) && ws.min_dihedral(c) < m_min_dihedral);
+  }
+
   bool marked(const Sliver_workspace_3<GT>& ws, Index c) const
   {
     return ws.min_dihedral(c) < m_min_dihedral || (m_use_sd && !(ws.edge_sd(c) <= m_options.edge_sd_threshold));
@@ -200,9 +210,12 @@ private:
   {
     if(m_dirty.size() < ws.capacity())
       m_dirty.resize(ws.capacity(), 1);
+    if(m_sd_dirty.size() < ws.capacity())
+      m_sd_dirty.resize(ws.capacity(), 1);
     if(!ws.is_alive(c))
       return;
     m_dirty[c] = 1;
+    m_sd_dirty[c] = 1;
     push(q, ws, c);
   }
 
@@ -757,6 +770,8 @@ private:
       }
       if(!limited) // nothing to do until a neighbour changes
         m_dirty[c] = 0;
+      if(m_use_sd)
+        m_sd_dirty[c] = 0; // nor by the edge SD
     }
     return changes;
   }
@@ -771,6 +786,7 @@ private:
   std::vector<Index> m_scratch_cells, m_scratch_ring, m_slots, m_star, m_touched;
   std::vector<std::array<Index, 4>> m_new_cells;
   std::vector<char> m_dirty; // per cell slot: worth trying
+  std::vector<char> m_sd_dirty; // per cell slot: changed nearby since tried with the edge SD
   bool m_use_sd = true;      // the edge-SD criterion marks too (this pass)
   static constexpr unsigned char max_move_tries = 2;
   static constexpr int max_kernel_searches = 3;

@@ -434,51 +434,6 @@ inline int refine_surface(Surface_mesh_3& tm, double target, const Surface_optim
   return rounds;
 }
 
-/// Edge collapse of the edges shorter than `threshold`, shortest first.
-/// Lindstrom-Turk placement keeps volume and shape best; if its result is not
-/// sound the midpoint placement (which stays on the surface) is tried, then
-/// gentler thresholds. Returns false (and leaves `tm` alone) if all fail.
-inline bool simplify_surface(Surface_mesh_3& tm, double threshold, double max_volume_change,
-                             std::vector<std::string>& notices)
-{
-  namespace SMS = CGAL::Surface_mesh_simplification;
-  const double volume = CGAL::to_double(CGAL::Polygon_mesh_processing::volume(tm));
-  constexpr int gentler = 3;
-  for(int attempt = 0; attempt < gentler; ++attempt, threshold *= 0.7)
-    for(int placement = 0; placement < 2; ++placement)
-    {
-      Surface_mesh_3 candidate = tm;
-      const SMS::Edge_length_stop_predicate<double> stop(threshold);
-      const auto np = CGAL::parameters::get_cost(SMS::Edge_length_cost<Surface_mesh_3>())
-                          .filter(Sound_collapse_filter(60.0, 0.2));
-      if(placement == 0)
-        SMS::edge_collapse(candidate, stop, np.get_placement(SMS::LindstromTurk_placement<Surface_mesh_3>()));
-      else
-        SMS::edge_collapse(candidate, stop, np.get_placement(SMS::Midpoint_placement<Surface_mesh_3>()));
-      candidate.collect_garbage();
-      std::string defect = surface_defect(candidate);
-      if(defect.empty())
-      {
-        // Too coarse for a thin part: the shape is gone even if the surface is sound.
-        const double change = CGAL::to_double(CGAL::Polygon_mesh_processing::volume(candidate)) / volume - 1.0;
-        if(!(std::abs(change) <= max_volume_change))
-          defect = "change its volume by " + format_length(100.0 * change) + "%";
-      }
-      if(defect.empty())
-      {
-        if(attempt > 0 || placement > 0)
-          notices.push_back(std::string("simplification succeeded with ") +
-                            (placement == 0 ? "Lindstrom-Turk" : "midpoint") + " placement, edges >= " +
-                            format_length(threshold));
-        tm = std::move(candidate);
-        return true;
-      }
-      notices.push_back("simplification to edges >= " + format_length(threshold) + " with " +
-                        (placement == 0 ? "Lindstrom-Turk" : "midpoint") + " placement made the surface " + defect);
-    }
-  return false;
-}
-
 /// Largest angle of face `f`, degrees.
 inline double largest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index f)
 {
@@ -533,6 +488,85 @@ inline double smallest_interior_angle(const Surface_mesh_3& tm)
   return smallest;
 }
 
+/// What the result of a surface operation is held to: the volume of its
+/// input, and the smallest interior angle it may have between adjacent
+/// faces (15 degrees, or the input's smallest if that is smaller).
+struct Result_bar
+{
+  double volume = 0;
+  double max_volume_change = 0;
+  double fold = 0;
+};
+
+inline Result_bar result_bar(const Surface_mesh_3& input, double max_volume_change)
+{
+  return {CGAL::to_double(CGAL::Polygon_mesh_processing::volume(input)), max_volume_change,
+          std::min(15.0, smallest_interior_angle(input))};
+}
+
+/*!
+ * What is wrong with the result of a surface operation, empty if nothing:
+ * unsound (`surface_defect()`), a volume changed by more than allowed (a
+ * thin part lost its shape), or a near fold under the bar (every tet at a
+ * fold is a sliver: at g = 20 a remeshed femur had a 1.95 degree fold,
+ * which held its tet mesh at 1.77 degrees).
+ */
+inline std::string result_defect(const Surface_mesh_3& result, const Result_bar& bar)
+{
+  std::string defect = surface_defect(result);
+  if(defect.empty())
+  {
+    const double change = CGAL::to_double(CGAL::Polygon_mesh_processing::volume(result)) / bar.volume - 1.0;
+    if(!(std::abs(change) <= bar.max_volume_change))
+      defect = "change its volume by " + format_length(100.0 * change) + "%";
+  }
+  if(defect.empty())
+  {
+    const double angle = smallest_interior_angle(result);
+    if(angle < bar.fold)
+      defect = "fold: two adjacent faces at " + format_length(angle) + " degrees";
+  }
+  return defect;
+}
+
+/// Edge collapse of the edges shorter than `threshold`, shortest first.
+/// Lindstrom-Turk placement keeps volume and shape best; if its result is not
+/// sound the midpoint placement (which stays on the surface) is tried, then
+/// gentler thresholds. Returns false (and leaves `tm` alone) if all fail.
+inline bool simplify_surface(Surface_mesh_3& tm, double threshold, double max_volume_change,
+                             std::vector<std::string>& notices)
+{
+  namespace SMS = CGAL::Surface_mesh_simplification;
+  const Result_bar bar = result_bar(tm, max_volume_change);
+  constexpr int gentler = 3;
+  for(int attempt = 0; attempt < gentler; ++attempt, threshold *= 0.7)
+    for(int placement = 0; placement < 2; ++placement)
+    {
+      Surface_mesh_3 candidate = tm;
+      const SMS::Edge_length_stop_predicate<double> stop(threshold);
+      const auto np = CGAL::parameters::get_cost(SMS::Edge_length_cost<Surface_mesh_3>())
+                          .filter(Sound_collapse_filter(60.0, 0.2));
+      if(placement == 0)
+        SMS::edge_collapse(candidate, stop, np.get_placement(SMS::LindstromTurk_placement<Surface_mesh_3>()));
+      else
+        SMS::edge_collapse(candidate, stop, np.get_placement(SMS::Midpoint_placement<Surface_mesh_3>()));
+      candidate.collect_garbage();
+      const std::string defect = result_defect(candidate, bar);
+      if(defect.empty())
+      {
+        if(attempt > 0 || placement > 0)
+          notices.push_back(std::string("simplification succeeded with ") +
+                            (placement == 0 ? "Lindstrom-Turk" : "midpoint") + " placement, edges >= " +
+                            format_length(threshold));
+        tm = std::move(candidate);
+        return true;
+      }
+      notices.push_back("simplification to edges >= " + format_length(threshold) + " with " +
+                        (placement == 0 ? "Lindstrom-Turk" : "midpoint") + " placement made the surface " + defect);
+    }
+  return false;
+}
+
 /// CGAL's isotropic remeshing of the whole surface to edges of `target`;
 /// if the result is not sound (thin parts self-intersect when the edges are
 /// long for them), changes the volume by more than `max_volume_change` or
@@ -544,8 +578,7 @@ inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, 
                              std::size_t max_faces, std::vector<std::string>& notices)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
-  const double volume = CGAL::to_double(PMP::volume(tm));
-  const double fold = std::min(15.0, smallest_interior_angle(tm));
+  const Result_bar bar = result_bar(tm, max_volume_change);
   for(int attempt = 0; attempt < 5; ++attempt, target *= 0.7)
   {
     Surface_mesh_3 candidate = tm;
@@ -566,22 +599,10 @@ inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, 
                                                         0.5 * target);
       candidate.collect_garbage();
     }
-    std::string defect = candidate.number_of_faces() > max_faces
-                             ? "too fine: " + std::to_string(candidate.number_of_faces()) + " faces (max_faces " +
-                                   std::to_string(max_faces) + ")"
-                             : surface_defect(candidate);
-    if(defect.empty())
-    {
-      const double change = CGAL::to_double(PMP::volume(candidate)) / volume - 1.0;
-      if(!(std::abs(change) <= max_volume_change))
-        defect = "change its volume by " + format_length(100.0 * change) + "%";
-    }
-    if(defect.empty())
-    {
-      const double angle = smallest_interior_angle(candidate);
-      if(angle < fold)
-        defect = "fold: two adjacent faces at " + format_length(angle) + " degrees";
-    }
+    const std::string defect = candidate.number_of_faces() > max_faces
+                                   ? "too fine: " + std::to_string(candidate.number_of_faces()) +
+                                         " faces (max_faces " + std::to_string(max_faces) + ")"
+                                   : result_defect(candidate, bar);
     if(defect.empty())
     {
       tm = std::move(candidate);

@@ -69,8 +69,10 @@ struct Revised_delaunay_options
   /// refines coarse ones by butterfly (the volume moves toward the smooth
   /// surface, +2.6% on sphere.off at g = 10); see doc/revised_delaunay.md.
   Surface_mode surface_mode = Surface_mode::none;
-  /// `remesh` mode: surface edges of remesh_ratio * h.
+  /// `remesh` mode: surface edges of remesh_ratio * h, after
+  /// `remesh_iterations` rounds of CGAL's isotropic remeshing.
   double remesh_ratio = 0.35;
+  int remesh_iterations = 5;
   /// §3.4: lattice of the preset interior points (bcc: far fewer slivers).
   Lattice lattice = Lattice::bcc;
   /// §3.5: move the interior points (never the surface points) at random.
@@ -122,7 +124,8 @@ struct Revised_delaunay_report
   std::size_t lost_remaining = 0;    ///< lost surface vertices never re-inserted
   std::size_t tets_before_cut = 0;   ///< of the whole cube
   std::size_t tets_removed_outside = 0;
-  std::size_t centroid_disagreements = 0; ///< cut across the surface, not by the centroid
+  std::size_t centroid_tests = 0;         ///< cells the cut tested by their centroid
+  std::size_t centroid_disagreements = 0; ///< of them: cut across the surface, not by the centroid
   std::size_t missing_facets_found = 0;   ///< after the first insertion
   std::size_t facets_recovered = 0;
   std::size_t facets_still_missing = 0;
@@ -163,7 +166,7 @@ struct Revised_delaunay_report
                 s(adjacency_errors_before) + "/" + s(adjacency_errors) + " adjacency errors");
     l.push_back("cut: " + s(tets_removed_outside) + " of " + s(tets_before_cut) + " tets removed (" +
                 (boundary_is_surface ? "across the surface facets" : "by centroid test") + "), " +
-                s(centroid_disagreements) + " differ from the centroid test");
+                s(centroid_disagreements) + " of " + s(centroid_tests) + " tested differ from the centroid test");
     if(slivers_eliminated)
       l.push_back("slivers: min dihedral " + std::to_string(min_dihedral_before) + " -> " +
                   std::to_string(min_dihedral_after) + " deg, tets < 5 deg " + s(below_5_before) + " -> " +
@@ -282,6 +285,7 @@ private:
     so.mode = m_options.surface_mode;
     so.target_edge_length = m_h;
     so.remesh_ratio = m_options.remesh_ratio;
+    so.remesh_iterations = m_options.remesh_iterations;
     Surface_optimization_report sr;
     m_surface = optimize_surface_3(m_input, so, &sr);
     for(const std::string& n : sr.notices)
@@ -528,37 +532,48 @@ private:
   bool cut()
   {
     const std::size_t n = m_work.cells.size();
-    std::vector<char> seed(n, 0), centroid_in(n, 0);
-    std::vector<double> volume(n, 0);
+    std::vector<char> seed(n, 0);
     for(Index c = 0; c < n; ++c)
-    {
-      if(!m_work.alive[c])
-        continue;
-      const auto& t = m_work.cells[c];
+      if(m_work.alive[c])
+        for(Index v : m_work.cells[c])
+          seed[c] = seed[c] || v < m_corners;
+    auto centroid_inside = [&](Index c) {
+      if(seed[c])
+        return false;
       double s[3] = {0, 0, 0};
-      for(Index v : t)
+      for(Index v : m_work.cells[c])
       {
-        seed[c] = seed[c] || v < m_corners;
         s[0] += CGAL::to_double(m_work.points[v].x());
         s[1] += CGAL::to_double(m_work.points[v].y());
         s[2] += CGAL::to_double(m_work.points[v].z());
       }
-      if(!seed[c])
-        centroid_in[c] = (*m_oracle)(Point_3(s[0] / 4, s[1] / 4, s[2] / 4)) == CGAL::ON_BOUNDED_SIDE;
-      volume[c] = std::abs(internal::orientation_det(m_work.points[t[0]], m_work.points[t[1]], m_work.points[t[2]],
-                                                      m_work.points[t[3]]));
-    }
+      return (*m_oracle)(Point_3(s[0] / 4, s[1] / 4, s[2] / 4)) == CGAL::ON_BOUNDED_SIDE;
+    };
+    auto volume = [&](Index c) {
+      const auto& t = m_work.cells[c];
+      return std::abs(internal::orientation_det(m_work.points[t[0]], m_work.points[t[1]], m_work.points[t[2]],
+                                                m_work.points[t[3]]));
+    };
     std::vector<char> inside;
     m_report.boundary_is_surface = m_options.recover_boundary && m_report.facets_still_missing == 0 &&
                                    m_report.lost_remaining == 0;
     if(m_report.boundary_is_surface)
     {
+      // The surface facets split the cells exactly: sample each piece.
       std::size_t components = 0;
-      inside = classify_cells(m_work, m_surface_faces, seed, centroid_in, volume, components,
-                              m_report.centroid_disagreements);
+      inside = classify_cells(m_work, m_surface_faces, seed, centroid_inside, volume, 64, components,
+                              m_report.centroid_tests, m_report.centroid_disagreements);
     }
     else
-      inside = centroid_in; // the paper's test, cell by cell
+    {
+      inside.assign(n, 0); // the paper's test, cell by cell
+      for(Index c = 0; c < n; ++c)
+        if(m_work.alive[c])
+        {
+          inside[c] = centroid_inside(c) ? 1 : 0;
+          ++m_report.centroid_tests;
+        }
+    }
     extract(inside);
     return !m_visitor.should_stop();
   }

@@ -71,27 +71,27 @@ struct Working_mesh
   }
 };
 
-/// The map from each face (sorted vertex triple) to one cell and local index.
-template <class Point_3>
-std::unordered_map<Triple, std::pair<Index, int>, Triple_hash> face_map(const Working_mesh<Point_3>& m)
-{
-  std::unordered_map<Triple, std::pair<Index, int>, Triple_hash> faces;
-  faces.reserve(m.cells.size() * 2 + 16);
-  for(Index c = 0; c < m.cells.size(); ++c)
-    if(m.alive[c])
-      for(int i = 0; i < 4; ++i)
-        faces.emplace(m.face(c, i), std::make_pair(c, i));
-  return faces;
-}
-
 /// Indices of the facets (sorted triples) that are no face of `m`.
 template <class Point_3>
 std::vector<Index> missing_facets(const Working_mesh<Point_3>& m, const std::vector<Triple>& facets)
 {
-  const auto faces = face_map(m);
+  // The facets are far fewer than the faces: hash them, and scan the faces.
+  std::unordered_map<Triple, Index, Triple_hash> index;
+  index.reserve(2 * facets.size() + 16);
+  for(Index f = 0; f < facets.size(); ++f)
+    index.emplace(facets[f], f);
+  std::vector<char> found(facets.size(), 0);
+  for(Index c = 0; c < m.cells.size(); ++c)
+    if(m.alive[c])
+      for(int i = 0; i < 4; ++i)
+      {
+        auto it = index.find(m.face(c, i));
+        if(it != index.end())
+          found[it->second] = 1;
+      }
   std::vector<Index> missing;
   for(Index f = 0; f < facets.size(); ++f)
-    if(faces.find(facets[f]) == faces.end())
+    if(!found[index.at(facets[f])]) // a facet listed twice maps to its first listing
       missing.push_back(f);
   return missing;
 }
@@ -104,24 +104,46 @@ template <class Point_3>
 std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
 {
   std::size_t errors = 0;
-  std::unordered_map<Triple, int, Triple_hash> count;
+  // One entry per face: a pair of cells that point at each other is listed
+  // once, by its lower cell. A face of three or more cells then shows as two
+  // entries of one triple. Sorted by hash, cheaper than a map of the faces.
+  struct Entry
+  {
+    std::size_t hash;
+    Index cell;
+    int i;
+  };
+  std::vector<Entry> faces;
+  faces.reserve(2 * m.cells.size() + 16);
+  const Triple_hash hash;
   for(Index c = 0; c < m.cells.size(); ++c)
   {
     if(!m.alive[c])
       continue;
     for(int i = 0; i < 4; ++i)
     {
-      ++count[m.face(c, i)];
+      const Triple f = m.face(c, i);
       const Index nb = m.neighbors[c][i];
-      if(nb == no_index)
-        continue;
-      const int j = m.neighbor_index(nb, c);
-      if(!m.alive[nb] || j < 0 || m.face(nb, j) != m.face(c, i))
-        ++errors;
+      if(nb != no_index)
+      {
+        const int j = m.neighbor_index(nb, c);
+        if(!m.alive[nb] || j < 0 || m.face(nb, j) != f)
+        {
+          ++errors;
+          continue;
+        }
+        if(nb < c)
+          continue;
+      }
+      faces.push_back({hash(f), c, i});
     }
   }
-  for(const auto& f : count)
-    errors += f.second > 2;
+  std::sort(faces.begin(), faces.end(), [](const Entry& x, const Entry& y) {
+    return x.hash != y.hash ? x.hash < y.hash : x.cell != y.cell ? x.cell < y.cell : x.i < y.i;
+  });
+  for(std::size_t k = 0; k < faces.size(); ++k)
+    for(std::size_t l = k + 1; l < faces.size() && faces[l].hash == faces[k].hash; ++l)
+      errors += m.face(faces[l].cell, faces[l].i) == m.face(faces[k].cell, faces[k].i);
   return errors;
 }
 
@@ -129,25 +151,30 @@ std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
  * Labels the cells inside or outside. Cells connected across faces that are
  * not surface facets form components; a component touching a cell flagged
  * in `outside_seed` (the bounding cube's corners) is outside, the others take
- * the side of the centroid oracle's volume-weighted majority. When every
- * surface facet is a face, the components are exactly the pieces the surface
- * bounds, so the boundary of the inside cells is the surface facet for facet.
- * `centroid_inside[c]` is the paper's test on cell `c`; `disagreements`
- * counts the cells whose label differs from it.
+ * the side of the centroid test's volume-weighted majority over at most
+ * `samples` of their cells, evenly spread. When every surface facet is a
+ * face, the components are exactly the pieces the surface bounds, so the
+ * boundary of the inside cells is the surface facet for facet, and a few
+ * samples decide a component as well as all its cells would.
+ * `centroid_inside(c)` is the paper's test on cell `c`, `volume(c)` its
+ * volume; `tested` counts the cells tested, `disagreements` those among them
+ * whose label differs from their test.
  */
-template <class Point_3>
+template <class Point_3, class Centroid_test, class Volume>
 std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
                                  const std::unordered_set<Triple, Triple_hash>& surface_faces,
-                                 const std::vector<char>& outside_seed, const std::vector<char>& centroid_inside,
-                                 const std::vector<double>& volume, std::size_t& components,
-                                 std::size_t& disagreements)
+                                 const std::vector<char>& outside_seed, const Centroid_test& centroid_inside,
+                                 const Volume& volume, std::size_t samples, std::size_t& components,
+                                 std::size_t& tested, std::size_t& disagreements)
 {
   const std::size_t n = m.cells.size();
   std::vector<Index> comp(n, no_index);
   std::vector<char> inside(n, 0);
   std::vector<Index> stack, members;
   components = 0;
+  tested = 0;
   disagreements = 0;
+  samples = std::max<std::size_t>(samples, 1);
   for(Index s = 0; s < n; ++s)
   {
     if(!m.alive[s] || comp[s] != no_index)
@@ -157,14 +184,12 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
     stack.assign(1, s);
     comp[s] = id;
     bool seeded_outside = false;
-    double vin = 0, vout = 0;
     while(!stack.empty())
     {
       const Index c = stack.back();
       stack.pop_back();
       members.push_back(c);
       seeded_outside = seeded_outside || outside_seed[c];
-      (centroid_inside[c] ? vin : vout) += volume[c];
       for(int i = 0; i < 4; ++i)
       {
         const Index nb = m.neighbors[c][i];
@@ -176,16 +201,28 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
         stack.push_back(nb);
       }
     }
-    const char in = (!seeded_outside && vin > vout) ? 1 : 0;
-    for(Index c : members)
+    if(seeded_outside)
+      continue; // it reaches the bounding cube: outside, whatever the test says
+    // Sorted, so that the samples do not depend on the order of the fill.
+    std::sort(members.begin(), members.end());
+    const std::size_t step = (members.size() + samples - 1) / samples;
+    double vin = 0, vout = 0;
+    std::vector<std::pair<Index, char>> answers;
+    for(std::size_t k = 0; k < members.size(); k += step)
     {
-      inside[c] = in;
-      disagreements += (in != centroid_inside[c]);
+      const char in = centroid_inside(members[k]) ? 1 : 0;
+      (in ? vin : vout) += volume(members[k]);
+      answers.emplace_back(members[k], in);
     }
+    const char in = vin > vout ? 1 : 0;
+    for(Index c : members)
+      inside[c] = in;
+    tested += answers.size();
+    for(const auto& a : answers)
+      disagreements += (a.second != in);
   }
   return inside;
 }
-
 
 /// What the flip and Steiner recovery did.
 struct Recovery_counts
