@@ -310,6 +310,19 @@ TEST(BoundaryRecovery, AdjacencySelfCheckFindsBrokenLinksAndThirdCells)
   third.alive.pop_back();
   third.neighbors[2][3] = no_index;
   EXPECT_EQ(internal::adjacency_errors(third), 1u);
+  // Two cells on one face with no link between them.
+  internal::Working_mesh<Surface_kernel::Point_3> unlinked = m;
+  unlinked.neighbors[0][3] = unlinked.neighbors[1][3] = no_index;
+  EXPECT_EQ(internal::adjacency_errors(unlinked), 1u);
+  // A face of five cells (a pair and three open ones) is one error.
+  third.points.push_back(Surface_kernel::Point_3(0.1, 0.2, 3));
+  third.points.push_back(Surface_kernel::Point_3(0.2, 0.1, -3));
+  third.cells.push_back({{1, 0, 2, 7}});
+  third.cells.push_back({{0, 1, 2, 8}});
+  third.neighbors.push_back({{no_index, no_index, no_index, no_index}});
+  third.neighbors.push_back({{no_index, no_index, no_index, no_index}});
+  third.alive = {1, 1, 1, 1, 1};
+  EXPECT_EQ(internal::adjacency_errors(third), 1u);
 }
 
 TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
@@ -319,6 +332,11 @@ TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
   const std::vector<internal::Triple> facets = {internal::sorted_triple(2, 1, 0), internal::sorted_triple(0, 3, 4),
                                                 internal::sorted_triple(3, 1, 0)};
   EXPECT_EQ(internal::missing_facets(m, facets), std::vector<Index>{1});
+  // A facet listed twice is found or missed under both indices; a facet with
+  // an unmatched vertex (the no_index triple) is never found.
+  const std::vector<internal::Triple> repeated = {facets[1], facets[0], facets[1], facets[0],
+                                                  {{no_index, no_index, no_index}}};
+  EXPECT_EQ(internal::missing_facets(m, repeated), (std::vector<Index>{0, 2, 4}));
 
   // With face 0 1 2 a surface facet the two cells are two pieces: the seeded
   // one is outside whatever its test says, the other takes its test.
@@ -331,7 +349,28 @@ TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
         [](Index) { return 1.0; }, 64, components, tested, disagreements);
     EXPECT_EQ(components, 2u);
     EXPECT_EQ(inside, (std::vector<char>{char(test_says_inside), 0}));
-    EXPECT_EQ(tested, 1u); // the seeded piece needs no test
+    EXPECT_EQ(tested, 2u);
+    // The seeded piece is sampled for the count only: a test saying inside
+    // there disagrees.
+    EXPECT_EQ(disagreements, test_says_inside ? 1u : 0u);
+  }
+  // One unseeded piece of two cells that the test splits: the volume decides,
+  // and one sample (every other cell) sees only the first cell.
+  const auto first_in = [](Index c) { return c == 0; };
+  for(const double second_volume : {0.5, 3.0})
+  {
+    std::size_t components = 0, tested = 0, disagreements = 0;
+    const auto vol = [&](Index c) { return c == 0 ? 1.0 : second_volume; };
+    const std::vector<char> by_volume = internal::classify_cells(m, {}, std::vector<char>{0, 0}, first_in, vol, 64,
+                                                                 components, tested, disagreements);
+    const char in = second_volume < 1.0 ? 1 : 0;
+    EXPECT_EQ(by_volume, (std::vector<char>{in, in}));
+    EXPECT_EQ(tested, 2u);
+    EXPECT_EQ(disagreements, 1u);
+    const std::vector<char> one_sample = internal::classify_cells(m, {}, std::vector<char>{0, 0}, first_in, vol, 1,
+                                                                  components, tested, disagreements);
+    EXPECT_EQ(one_sample, (std::vector<char>{1, 1}));
+    EXPECT_EQ(tested, 1u);
     EXPECT_EQ(disagreements, 0u);
   }
   // Without the facet they are one piece, seeded, so outside.

@@ -162,8 +162,11 @@ private:
     m_use_sd = true;
     m_dirty.resize(ws.capacity(), 1);
     m_sd_dirty.resize(ws.capacity(), 1);
+    // An edge removal looks at rings of up to 7 cells, farther than a change
+    // touches: then every cell is retried.
     for(Index c = 0; c < ws.capacity(); ++c)
-      m_dirty[c] = m_sd_dirty[c] || (ws.is_alive(c) && ws.min_dihedral(c) < m_min_dihedral);
+      m_dirty[c] = m_options.edge_removal || m_sd_dirty[c] ||
+                   (ws.is_alive(c) && ws.min_dihedral(c) < m_min_dihedral);
   }
 
   bool marked(const Sliver_workspace_3<GT>& ws, Index c) const

@@ -97,8 +97,11 @@ std::vector<Index> missing_facets(const Working_mesh<Point_3>& m, const std::vec
 }
 
 /*!
- * Adjacency errors of a working mesh: a neighbour that does not point back
- * or does not share the face, a face of more than two cells. 0 when sound.
+ * Adjacency errors of a working mesh, 0 when sound: one per link that does
+ * not point back, points at a dead cell or does not share the face, and one
+ * per face found more than once among the faces left once the linked pairs
+ * count once (a face of three cells or more, or two cells sharing a face
+ * without a link).
  */
 template <class Point_3>
 std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
@@ -141,9 +144,23 @@ std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
   std::sort(faces.begin(), faces.end(), [](const Entry& x, const Entry& y) {
     return x.hash != y.hash ? x.hash < y.hash : x.cell != y.cell ? x.cell < y.cell : x.i < y.i;
   });
-  for(std::size_t k = 0; k < faces.size(); ++k)
-    for(std::size_t l = k + 1; l < faces.size() && faces[l].hash == faces[k].hash; ++l)
-      errors += m.face(faces[l].cell, faces[l].i) == m.face(faces[k].cell, faces[k].i);
+  std::vector<Triple> run;
+  for(std::size_t k = 0; k < faces.size();)
+  {
+    std::size_t l = k + 1;
+    while(l < faces.size() && faces[l].hash == faces[k].hash)
+      ++l;
+    if(l - k > 1) // equal hashes: count the triples that repeat
+    {
+      run.clear();
+      for(std::size_t j = k; j < l; ++j)
+        run.push_back(m.face(faces[j].cell, faces[j].i));
+      std::sort(run.begin(), run.end());
+      for(std::size_t j = 1; j < run.size(); ++j)
+        errors += run[j] == run[j - 1] && (j == 1 || run[j - 1] != run[j - 2]);
+    }
+    k = l;
+  }
   return errors;
 }
 
@@ -152,7 +169,8 @@ std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
  * not surface facets form components; a component touching a cell flagged
  * in `outside_seed` (the bounding cube's corners) is outside, the others take
  * the side of the centroid test's volume-weighted majority over at most
- * `samples` of their cells, evenly spread. When every surface facet is a
+ * `samples` of their cells, evenly spread (the outside pieces are sampled
+ * too, for the count of disagreements). When every surface facet is a
  * face, the components are exactly the pieces the surface bounds, so the
  * boundary of the inside cells is the surface facet for facet, and a few
  * samples decide a component as well as all its cells would.
@@ -201,25 +219,24 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
         stack.push_back(nb);
       }
     }
-    if(seeded_outside)
-      continue; // it reaches the bounding cube: outside, whatever the test says
     // Sorted, so that the samples do not depend on the order of the fill.
     std::sort(members.begin(), members.end());
     const std::size_t step = (members.size() + samples - 1) / samples;
     double vin = 0, vout = 0;
-    std::vector<std::pair<Index, char>> answers;
+    std::size_t said_in = 0, said_out = 0;
     for(std::size_t k = 0; k < members.size(); k += step)
     {
-      const char in = centroid_inside(members[k]) ? 1 : 0;
+      const bool in = centroid_inside(members[k]);
       (in ? vin : vout) += volume(members[k]);
-      answers.emplace_back(members[k], in);
+      ++(in ? said_in : said_out);
     }
-    const char in = vin > vout ? 1 : 0;
+    // A piece reaching the bounding cube is outside whatever the test says;
+    // its samples still count, so that a leak into it shows in the report.
+    const char in = (!seeded_outside && vin > vout) ? 1 : 0;
     for(Index c : members)
       inside[c] = in;
-    tested += answers.size();
-    for(const auto& a : answers)
-      disagreements += (a.second != in);
+    tested += said_in + said_out;
+    disagreements += in ? said_out : said_in;
   }
   return inside;
 }
