@@ -141,9 +141,9 @@ std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
       faces.push_back({hash(f), c, i});
     }
   }
-  std::sort(faces.begin(), faces.end(), [](const Entry& x, const Entry& y) {
-    return x.hash != y.hash ? x.hash < y.hash : x.cell != y.cell ? x.cell < y.cell : x.i < y.i;
-  });
+  // Grouped by hash; the order within a group does not matter (it is sorted
+  // by triple below), so the count is deterministic.
+  std::sort(faces.begin(), faces.end(), [](const Entry& x, const Entry& y) { return x.hash < y.hash; });
   std::vector<Triple> run;
   for(std::size_t k = 0; k < faces.size();)
   {
@@ -156,8 +156,13 @@ std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
       for(std::size_t j = k; j < l; ++j)
         run.push_back(m.face(faces[j].cell, faces[j].i));
       std::sort(run.begin(), run.end());
-      for(std::size_t j = 1; j < run.size(); ++j)
-        errors += run[j] == run[j - 1] && (j == 1 || run[j - 1] != run[j - 2]);
+      // One error per triple listed more than once.
+      for(auto it = run.begin(); (it = std::adjacent_find(it, run.end())) != run.end();)
+      {
+        ++errors;
+        const Triple t = *it;
+        it = std::find_if(it, run.end(), [&](const Triple& x) { return x != t; });
+      }
     }
     k = l;
   }
