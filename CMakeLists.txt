@@ -74,10 +74,12 @@ set(RD_DATA_DIR ${CMAKE_BINARY_DIR}/data)
 set(RD_DATA_FILES data/meshes/femur.off data/meshes/sphere.off data/meshes/elephant.off
                   data/meshes/head.off data/meshes/ellipsoid.off data/meshes/blobby.off
                   data/images/liver.inr.gz)
+# The whole of data/meshes (29 MB): the corpus test (test/corpus_cli.cmake,
+# scripts/corpus) meshes every closed surface there.
 set(rd_missing_data "")
-foreach(f ${RD_DATA_FILES})
+foreach(f ${RD_DATA_FILES} data/meshes/turbine.off)
   if(NOT EXISTS ${CMAKE_BINARY_DIR}/${f})
-    list(APPEND rd_missing_data ${f})
+    set(rd_missing_data data/meshes data/images/liver.inr.gz data/images/skull_2.9.inr)
   endif()
 endforeach()
 if(rd_missing_data)

@@ -89,6 +89,8 @@ inline const std::vector<Quality_field>& quality_fields()
       {"validity", "folded_facets", "folded facets", F::count, [](R r) { return double(r.validity.folded_facets); }},
       {"validity", "boundary_closed_manifold", "boundary closed 2-manifold", F::flag,
        [](R r) { return double(r.validity.boundary_is_closed_manifold()); }},
+      {"validity", "boundary_self_intersections", "boundary self-intersections (exact)", F::count,
+       [](R r) { return double(r.validity.boundary_self_intersections); }},
       {"validity", "boundary_facets", "boundary facets", F::count,
        [](R r) { return double(r.validity.boundary_facets); }},
       {"validity", "boundary_vertices", "boundary vertices", F::count,
@@ -348,6 +350,27 @@ inline void print_quality_json(std::ostream& os, const Quality_columns& columns)
        << "\n      }\n    }";
   }
   os << (columns.empty() ? "]\n}\n" : "\n  ]\n}\n");
+}
+
+/// The defects of an invalid mesh, in words ("3 inverted tets, ...").
+inline std::string describe_invalid(const Mesh_validity& v)
+{
+  std::string s;
+  auto add = [&s](std::size_t n, const char* what) {
+    if(n > 0)
+      s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  };
+  add(v.bad_cells, "malformed tets");
+  add(v.inverted_cells, "inverted tets");
+  add(v.flat_cells, "flat tets");
+  add(v.non_conforming_facets, "non-conforming facets");
+  add(v.folded_facets, "folded facets");
+  add(v.non_manifold_edges, "non-manifold boundary edges");
+  add(v.inconsistent_edges, "inconsistent boundary edges");
+  add(v.non_manifold_vertices, "non-manifold boundary vertices");
+  add(v.boundary_self_intersections, "pairs of boundary facets crossing");
+  add(v.stale_adjacency, "stale adjacency entries");
+  return s;
 }
 
 } // namespace cli

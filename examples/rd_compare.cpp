@@ -112,32 +112,13 @@ struct Column
   std::string command;
 };
 
-std::string describe_invalid(const Mesh_validity& v)
-{
-  std::string s;
-  auto add = [&s](std::size_t n, const char* what) {
-    if(n > 0)
-      s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + what;
-  };
-  add(v.bad_cells, "malformed tets");
-  add(v.inverted_cells, "inverted tets");
-  add(v.flat_cells, "flat tets");
-  add(v.non_conforming_facets, "non-conforming facets");
-  add(v.folded_facets, "folded facets");
-  add(v.non_manifold_edges, "non-manifold boundary edges");
-  add(v.inconsistent_edges, "inconsistent boundary edges");
-  add(v.non_manifold_vertices, "non-manifold boundary vertices");
-  add(v.stale_adjacency, "stale adjacency entries");
-  return s;
-}
-
 template <class GT>
 void measure(Column& col, const Tetrahedral_mesh_3<GT>& mesh, const Surface_mesh_3& surface)
 {
   col.quality = compute_quality_3(mesh, &surface);
   col.has_report = true;
   if(!col.quality.validity.is_valid())
-    col.status = "invalid: " + describe_invalid(col.quality.validity);
+    col.status = "invalid: " + cli::describe_invalid(col.quality.validity);
 }
 
 // The library's meshers, as `rd_mesh --algorithm all` runs them (defaults,
@@ -167,12 +148,15 @@ Column run_own(const std::string& name, const Surface_mesh_3& surface, const Opt
     else
       result = traditional_delaunay_mesh_3(surface, Traditional_delaunay_options(), visitor);
     col.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if(result.status != Mesh_status::success)
+    if(result.status == Mesh_status::cancelled)
     {
-      col.status = std::string("failed: ") + to_string(result.status);
+      col.status = "failed: cancelled";
       return col;
     }
     measure(col, result.mesh, surface);
+    // A mesh that lost what its mesher promises is shown, marked failed.
+    if(result.status == Mesh_status::failed)
+      col.status = "failed: " + result.failure;
   }
   catch(const std::exception& e)
   {

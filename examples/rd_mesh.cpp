@@ -37,6 +37,8 @@ const char* usage =
     "  --report R             table | json   (default: table, on stdout)\n"
     "  --seed N               random seed of the randomized steps (default: 0)\n"
     "  --repair               fill the holes of an open surface\n"
+    "  --allow-missing-facets write the mesh even when a surface facet or vertex the mesher\n"
+    "                         promises to keep is missing (a warning, not an error)\n"
     "images (paper §3.1):\n"
     "  --label L              organ label of a labelled image\n"
     "  --threshold T          organ = voxels >= T of a gray-level image\n"
@@ -54,6 +56,8 @@ const char* usage =
     "  --location L           walk | grid (default: walk)\n"
     "  --visibility V         auto | on | off: the visibility check of the Delaunay core (default: auto)\n"
     "  --slivers S            on | off: sliver elimination (default: on)\n"
+    "  --recovery R           on | off: boundary recovery (default: on); off leaves the paper's\n"
+    "                         centroid cut alone, which does not keep every facet\n"
     "traditional Delaunay:\n"
     "  --drop-outside         drop the tets whose centroid is outside (default: keep the convex hull)\n"
     "  --quiet                no progress on stderr\n"
@@ -69,6 +73,7 @@ struct Options
   long seed = 0;
   bool repair = false;
   bool quiet = false;
+  bool allow_missing_facets = false;
   Revised_delaunay_options revised;
   bool drop_outside = false;
   std::optional<long> label;
@@ -96,6 +101,8 @@ Options parse(int argc, char** argv)
       o.repair = true;
     else if(a == "--quiet")
       o.quiet = true;
+    else if(a == "--allow-missing-facets")
+      o.allow_missing_facets = true;
     else if(a == "--surface")
       o.revised.surface_mode = surface_mode_from_string(value());
     else if(a == "--remesh-ratio")
@@ -157,6 +164,13 @@ Options parse(int argc, char** argv)
       if(v != "on" && v != "off")
         throw rd_cli::Usage_error("unknown slivers '" + v + "' (expected on or off)");
       o.revised.eliminate_slivers = (v == "on");
+    }
+    else if(a == "--recovery")
+    {
+      const std::string v = value();
+      if(v != "on" && v != "off")
+        throw rd_cli::Usage_error("unknown recovery '" + v + "' (expected on or off)");
+      o.revised.recover_boundary = (v == "on");
     }
     else if(a == "--drop-outside")
       o.drop_outside = true;
@@ -298,23 +312,36 @@ int main(int argc, char** argv)
     {
       visitor.prefix = (algorithms.size() > 1) ? algorithm + ": " : "";
       Mesh_result_3<> result = run_algorithm(algorithm, surface, o, visitor);
-      if(result.status != Mesh_status::success)
-        throw std::runtime_error(algorithm + " mesher " + to_string(result.status));
+      if(result.status == Mesh_status::cancelled)
+        throw std::runtime_error(algorithm + " mesher cancelled");
       for(const std::string& n : result.notices)
         visitor.on_notice(n);
       Quality_report q = compute_quality_3(result.mesh, &surface);
       q.stage_times = result.stage_times;
+      std::string label = algorithm;
+      bool refused = false;
+      if(result.status == Mesh_status::failed)
+      {
+        const std::string why = algorithm + " mesher failed: " + result.failure;
+        if(o.allow_missing_facets && algorithms.size() == 1)
+          std::cerr << "rd_mesh: warning: " << why << " (written anyway: --allow-missing-facets)\n";
+        else
+        {
+          invalid.push_back(why);
+          label += " (FAILED)";
+          refused = true;
+        }
+      }
       if(!q.validity.is_valid())
       {
-        invalid.push_back(algorithm + " mesher produced an invalid mesh (" +
-                          std::to_string(q.validity.inverted_cells) + " inverted, " +
-                          std::to_string(q.validity.flat_cells) + " flat, " +
-                          std::to_string(q.validity.non_conforming_facets) + " non-conforming facets, " +
-                          (q.validity.boundary_is_closed_manifold() ? "closed" : "non-manifold") + " boundary)");
+        invalid.push_back(algorithm + " mesher produced an invalid mesh (" + cli::describe_invalid(q.validity) + ")");
+        if(!refused)
+          label += " (INVALID)";
+        refused = true;
       }
-      else if(!o.output.empty())
+      if(!refused && !o.output.empty())
         write_mesh(o.output, result.mesh);
-      columns.emplace_back(algorithm, std::move(q));
+      columns.emplace_back(label, std::move(q));
     }
     // Written once the meshing succeeded, like the mesh itself.
     if(!o.save_surface.empty() && !(algorithms.size() == 1 && !invalid.empty()))
@@ -326,11 +353,11 @@ int main(int argc, char** argv)
       cli::print_quality_json(std::cout, columns);
     else
       cli::print_quality_table(std::cout, columns);
-    // A single run fails on an invalid mesh (and writes nothing); the side by
-    // side table of --algorithm all is there to show such a mesh.
+    // A failed or invalid mesh is never written and the run exits non-zero;
+    // the side by side table of --algorithm all still shows it, marked.
     for(const std::string& why : invalid)
-      std::cerr << "rd_mesh: " << (algorithms.size() == 1 ? "error: " : "note: ") << why << "\n";
-    return (algorithms.size() == 1 && !invalid.empty()) ? 1 : 0;
+      std::cerr << "rd_mesh: error: " << why << "\n";
+    return invalid.empty() ? 0 : 1;
   }
   catch(const std::exception& e)
   {

@@ -44,11 +44,18 @@ if(TARGET rd_delaunay)
     endforeach()
   endforeach()
 
-  # errors: one line, non-zero exit
-  add_test(NAME rd_delaunay_malformed COMMAND $<TARGET_FILE:rd_delaunay> ${rd_dd}/delaunay_malformed.xyz)
-  add_test(NAME rd_delaunay_missing COMMAND $<TARGET_FILE:rd_delaunay> ${rd_dd}/no_such_file.xyz)
-  add_test(NAME rd_delaunay_bad_option COMMAND $<TARGET_FILE:rd_delaunay> ${rd_dd}/grid_5.xyz --predicates fuzzy)
-  add_test(NAME rd_delaunay_bad_output COMMAND $<TARGET_FILE:rd_delaunay> ${rd_dd}/grid_5.xyz --output out.unknown)
-  set_tests_properties(rd_delaunay_malformed rd_delaunay_missing rd_delaunay_bad_option rd_delaunay_bad_output
-                       PROPERTIES WILL_FAIL TRUE)
+  # errors: exit 1 and a message naming the problem (a crash fails these)
+  function(rd_delaunay_expect_failure name message)
+    string(REPLACE ";" "|" args "${ARGN}")
+    add_test(NAME ${name}
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_delaunay>|${args}" -DMESSAGE=${message} -DEXIT=1
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+  endfunction()
+  rd_delaunay_expect_failure(rd_delaunay_malformed "delaunay_malformed.xyz:3: expected three numbers"
+                             ${rd_dd}/delaunay_malformed.xyz)
+  rd_delaunay_expect_failure(rd_delaunay_missing "cannot open .*no_such_file.xyz" ${rd_dd}/no_such_file.xyz)
+  rd_delaunay_expect_failure(rd_delaunay_bad_option "--predicates must be exact or inexact, not 'fuzzy'"
+                             ${rd_dd}/grid_5.xyz --predicates fuzzy)
+  rd_delaunay_expect_failure(rd_delaunay_bad_output "unknown output format '.unknown'"
+                             ${rd_dd}/grid_5.xyz --output out.unknown)
 endif()

@@ -18,18 +18,18 @@ if(TARGET rd_mesh AND EXISTS ${RD_DATA_DIR}/images/liver.inr.gz)
   add_test(NAME cli.rd_mesh.image_empty_label
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${liver}|--label|7|--output|${rd_image_out}/empty.mesh"
             "-DMESSAGE=label 7 is empty.*values present: 0, 84, 85, 127, 255" -DOUTPUT=${rd_image_out}/empty.mesh
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+            -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
   add_test(NAME cli.rd_mesh.image_seed_outside
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${liver}|--label|255|--seed-point|1,1,1|--output|${rd_image_out}/seed.mesh"
             "-DMESSAGE=seed point.*outside the organ" -DOUTPUT=${rd_image_out}/seed.mesh
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+            -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
   add_test(NAME cli.rd_mesh.image_missing
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${rd_image_out}/nothing.inr.gz|--label|1|--output|${rd_image_out}/missing.mesh"
             "-DMESSAGE=nothing.inr.gz.*does not exist" -DOUTPUT=${rd_image_out}/missing.mesh
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+            -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 endif()
 if(TARGET rd_segment AND EXISTS ${RD_DATA_DIR}/images/liver.inr.gz)
   add_test(NAME cli.rd_segment.empty_label
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_segment>|${RD_DATA_DIR}/images/liver.inr.gz|--label|7|--quiet"
-            "-DMESSAGE=label 7 is empty" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+            "-DMESSAGE=label 7 is empty" -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 endif()

@@ -3,12 +3,17 @@
 set(rd_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
 file(MAKE_DIRECTORY ${rd_cli_out})
 
-function(rd_mesh_expect_failure name message)
+# A failure: exit code `code` (1: bad input or a failed mesh, 2: usage),
+# stderr matching `message`, no output file.
+function(rd_mesh_expect_failure_code name code message)
   set(out ${rd_cli_out}/${name}.mesh)
   string(REPLACE ";" "|" args "${ARGN}")
   add_test(NAME cli.rd_mesh.${name}
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${args}|--output|${out}"
-            -DMESSAGE=${message} -DOUTPUT=${out} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+            -DMESSAGE=${message} -DOUTPUT=${out} -DEXIT=${code} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+endfunction()
+function(rd_mesh_expect_failure name message)
+  rd_mesh_expect_failure_code(${name} 1 ${message} ${ARGN})
 endfunction()
 
 set(d ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -22,9 +27,18 @@ rd_mesh_expect_failure(unknown_format "unknown format" ${d}/cube.xyz)
 rd_mesh_expect_failure(non_manifold "non-manifold" ${d}/nonmanifold_edge.off)
 rd_mesh_expect_failure(granularity_zero "granularity 0 is out of range" ${d}/cube.off --granularity 0)
 rd_mesh_expect_failure(granularity_huge "granularity 5000 is out of range" ${d}/cube.off --granularity 5000)
-rd_mesh_expect_failure(granularity_not_a_number "expects an integer" ${d}/cube.off --granularity ten)
-rd_mesh_expect_failure(unknown_algorithm "unknown algorithm" ${d}/cube.off --algorithm frontal)
-rd_mesh_expect_failure(remesh_iterations_zero "--remesh-iterations must be in" ${d}/cube.off --algorithm revised
+rd_mesh_expect_failure_code(granularity_not_a_number 2 "expects an integer" ${d}/cube.off --granularity ten)
+rd_mesh_expect_failure_code(unknown_algorithm 2 "unknown algorithm" ${d}/cube.off --algorithm frontal)
+# Coordinates the arithmetic cannot carry: refused with the range, every mesher.
+foreach(algorithm revised space traditional)
+  rd_mesh_expect_failure(huge_coordinates_${algorithm}
+    "out of the supported coordinate range: a coordinate of magnitude 1e\\+200 exceeds 1e\\+50"
+    ${d}/tet_1e200.off --algorithm ${algorithm})
+  rd_mesh_expect_failure(tiny_coordinates_${algorithm}
+    "out of the supported coordinate range: its bounding box's longest side 1e-200 is below 1e-50"
+    ${d}/tet_1e-200.off --algorithm ${algorithm})
+endforeach()
+rd_mesh_expect_failure_code(remesh_iterations_zero 2 "--remesh-iterations must be in" ${d}/cube.off --algorithm revised
                        --surface remesh --remesh-iterations 0)
 
 add_test(NAME cli.rd_mesh.unknown_option_prints_usage
@@ -32,11 +46,11 @@ add_test(NAME cli.rd_mesh.unknown_option_prints_usage
           -DMESSAGE=unknown\ option.*usage: -DEXIT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 add_test(NAME cli.rd_mesh.unknown_output_format
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--output|${rd_cli_out}/x.stl"
-          -DMESSAGE=unknown\ output\ format -DOUTPUT=${rd_cli_out}/x.stl
+          -DMESSAGE=unknown\ output\ format -DOUTPUT=${rd_cli_out}/x.stl -DEXIT=1
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 add_test(NAME cli.rd_mesh.output_directory_missing
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${d}/cube.off|--output|${rd_cli_out}/no/such/dir/x.mesh"
-          -DMESSAGE=no/such/dir -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+          -DMESSAGE=no/such/dir -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 
 # head.off has three holes: accepted with --repair, and says what it changed.
 add_test(NAME cli.rd_mesh.repair_head

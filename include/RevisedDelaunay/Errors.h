@@ -21,8 +21,20 @@ enum class Input_error_kind
   non_manifold,
   self_intersecting,
   overlapping_components,
-  invalid_parameter
+  invalid_parameter,
+  coordinates_out_of_range
 };
+
+/*!
+ * The coordinates the meshers support: every coordinate at most
+ * `max_coordinate` in magnitude and a bounding box whose longest side is at
+ * least `min_extent`. Within them the squared lengths, volumes and lifted
+ * in-sphere terms the meshers compute stay normal doubles; outside, they
+ * would overflow or underflow. Scale such an input (by a power of two, to
+ * keep it exact) into the range.
+ */
+constexpr double max_coordinate = 1e50;
+constexpr double min_extent = 1e-50;
 
 /// Thrown for input that the library cannot mesh. `what()` names the problem.
 class Input_error : public std::runtime_error

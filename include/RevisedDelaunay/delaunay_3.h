@@ -432,6 +432,11 @@ private:
       if(!std::isfinite(box.min(a)) || !std::isfinite(box.max(a)))
         throw Input_error(Input_error_kind::non_finite_coordinates,
                           "Delaunay_3: the domain box is not finite");
+    for(int a = 0; a < 3; ++a)
+      if(std::abs(box.min(a)) > max_coordinate || std::abs(box.max(a)) > max_coordinate)
+        throw Input_error(Input_error_kind::coordinates_out_of_range,
+                          "Delaunay_3: a coordinate exceeds the supported magnitude " + std::to_string(max_coordinate) +
+                              "; scale the points into the range");
     if(!(margin >= 0.0) || !std::isfinite(margin))
       throw Input_error(Input_error_kind::invalid_parameter, "Delaunay_3: margin must be >= 0");
     // §3.3: circumsphere of the box, then its bounding cube.

@@ -386,6 +386,7 @@ Surface_mesh_3 prepare_from_soup(PointRange& points, PolygonRange& polygons,
   if(polygons.empty())
     throw Input_error(Input_error_kind::empty_input, label + " is empty: it has no faces");
   check_finite_points(points, label);
+  check_point_range(points, label);
 
   // STL repeats every vertex per facet; coincident vertices elsewhere are the
   // same kind of crack, so they are merged in every format.

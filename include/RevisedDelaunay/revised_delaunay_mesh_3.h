@@ -14,7 +14,9 @@
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/internal/run_stage.h>
-#include <RevisedDelaunay/internal/boundary_recovery.h>
+#include <RevisedDelaunay/internal/coordinate_range.h>
+#include <RevisedDelaunay/internal/recovery/recover_boundary.h>
+#include <RevisedDelaunay/internal/surface_preservation.h>
 #include <RevisedDelaunay/internal/preset_points.h>
 #include <RevisedDelaunay/internal/quality_measures.h>
 #include <RevisedDelaunay/internal/radial_filter.h>
@@ -92,10 +94,8 @@ struct Revised_delaunay_options
   /// Drop interior points inside a surface facet's diametral ball scaled by
   /// this factor (0: off), so that they do not break surface facets.
   double facet_protection = 1.0;
-  /// §3.8: recover the missing surface facets and cut along the surface.
+  /// §3.8: recover the missing surface edges and facets and cut along the surface.
   bool recover_boundary = true;
-  /// Rounds of the recovery (each drops the interior points in the way).
-  int recovery_rounds = 6;
   /// §3.9: flips and smoothing of the interior (sliver engineer's function).
   bool eliminate_slivers = true;
 };
@@ -113,7 +113,7 @@ struct Revised_delaunay_report
   std::size_t points_inside = 0;        ///< passed the radial test
   std::size_t points_dropped_margin = 0;
   std::size_t points_dropped_protection = 0;
-  std::size_t points_dropped_recovery = 0; ///< dropped because they blocked a facet
+  std::size_t points_dropped_recovery = 0; ///< interior points swallowed by recovery cavities
   std::size_t interior_points_offered = 0; ///< given to the core in the last round
   std::size_t interior_points_inserted = 0;
   std::size_t surface_points_inserted = 0;
@@ -126,14 +126,16 @@ struct Revised_delaunay_report
   std::size_t tets_removed_outside = 0;
   std::size_t centroid_tests = 0;         ///< cells the cut tested by their centroid
   std::size_t centroid_disagreements = 0; ///< of them: cut across the surface, not by the centroid
-  std::size_t missing_facets_found = 0;   ///< after the first insertion
+  std::size_t missing_facets_found = 0;   ///< after the insertion
+  std::size_t missing_edges_found = 0;
+  std::size_t edges_still_missing = 0;
   std::size_t facets_recovered = 0;
   std::size_t facets_still_missing = 0;
   std::size_t recovery_rounds = 0;
-  std::size_t steiner_points = 0;         ///< interior Steiner points (never on the surface)
-  std::size_t flips = 0;                  ///< 2-3 and 3-2 flips of the recovery
-  std::size_t patches_refilled = 0;       ///< patches of missing facets re-filled as cones
-  std::size_t outer_regions_left_empty = 0; ///< their outer sides left empty (the cut drops them)
+  std::size_t steiner_points = 0;         ///< free Steiner points of the recovery (never on the surface)
+  std::size_t flips = 0;                  ///< 2-3 flips and edge removals of the recovery
+  std::size_t patches_refilled = 0;       ///< cavities re-filled (around edges and facet patches)
+  std::size_t outer_regions_left_empty = 0; ///< outer sides of patches left empty (the cut drops them)
   std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
   std::size_t adjacency_errors_before = 0;
   bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
@@ -159,9 +161,10 @@ struct Revised_delaunay_report
                 " of " + s(interior_points_offered) + " interior points, " + s(points_failed) + " failed");
     l.push_back("lost vertices: " + s(lost_vertices) + ", re-inserted " + s(lost_reinserted) +
                 ", surface vertices still lost " + s(lost_remaining));
-    l.push_back("boundary: " + s(missing_facets_found) + " missing facets found, " + s(facets_recovered) +
-                " recovered, " + s(facets_still_missing) + " still missing, " + s(steiner_points) +
-                " interior Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " patches re-filled (" +
+    l.push_back("boundary: " + s(missing_facets_found) + " missing facets found (" + s(missing_edges_found) +
+                " missing edges), " + s(facets_recovered) + " recovered, " + s(facets_still_missing) +
+                " still missing (" + s(edges_still_missing) + " edges), " + s(steiner_points) +
+                " free Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " cavities re-filled (" +
                 s(outer_regions_left_empty) + " outer sides left empty), " + s(recovery_rounds) + " rounds, " +
                 s(adjacency_errors_before) + "/" + s(adjacency_errors) + " adjacency errors");
     l.push_back("cut: " + s(tets_removed_outside) + " of " + s(tets_before_cut) + " tets removed (" +
@@ -241,6 +244,7 @@ public:
     : m_input(input), m_options(options), m_visitor(visitor)
   {
     check_granularity(options.granularity);
+    check_coordinate_range(CGAL::Polygon_mesh_processing::bbox(input), "the surface");
     if(!(options.jitter_magnitude >= 0) || !std::isfinite(options.jitter_magnitude))
       throw Input_error(Input_error_kind::invalid_parameter, "jitter magnitude must be finite and >= 0");
     if(!(options.surface_margin >= 0) || !(options.surface_margin < 1))
@@ -266,8 +270,31 @@ public:
     }
     for(const std::string& l : m_report.lines())
       result.notices.push_back(l);
+    check_promise(result);
     result.mesh = std::move(m_mesh);
     return result;
+  }
+
+  /*!
+   * The mesher promises every facet and vertex of the (optimized) surface
+   * and a sound tetrahedralization: any loss makes the run fail, with the
+   * mesh still returned for inspection.
+   */
+  void check_promise(Mesh_result_3<GT>& result) const
+  {
+    missing_surface_elements(m_mesh, m_surface_points, m_facets, result.missing_facets, result.missing_vertices);
+    std::string why;
+    if(!result.missing_facets.empty())
+      why = describe_missing_facets(result.missing_facets, m_facets);
+    if(!result.missing_vertices.empty())
+      why += (why.empty() ? "" : "; ") + std::to_string(result.missing_vertices.size()) + " surface vertices lost (first: " +
+             std::to_string(result.missing_vertices.front()) + ")";
+    if(m_report.adjacency_errors > 0)
+      why += (why.empty() ? "" : "; ") + std::to_string(m_report.adjacency_errors) + " adjacency errors";
+    if(why.empty())
+      return;
+    result.status = Mesh_status::failed;
+    result.failure = "the surface was not kept: " + why;
   }
 
 private:
@@ -334,20 +361,13 @@ private:
   // §3.7: surface points (never moved) then interior points, into a fresh core;
   // the working mesh gets the whole cube, vertices numbered as in the core.
   template <class D>
-  void build(const std::vector<char>& dropped)
+  void build()
   {
     CGAL::Bbox_3 box = D::bbox_of(m_surface_points);
     D dt(box);
     dt.set_reinsert_lost(false);
     const Insert_report rs = dt.insert(m_surface_points);
-    std::vector<Point_3> interior;
-    std::vector<Index> interior_id;
-    for(Index i = 0; i < m_interior.size(); ++i)
-      if(!dropped[i])
-      {
-        interior.push_back(m_interior[i]);
-        interior_id.push_back(i);
-      }
+    const std::vector<Point_3>& interior = m_interior;
     Disarrangement_options jitter;
     jitter.magnitude = m_options.jitter ? m_options.jitter_magnitude : 0.0;
     jitter.seed = m_options.seed;
@@ -371,7 +391,6 @@ private:
     const std::size_t nv = dt.number_of_vertices();
     m_work.points.resize(nv);
     m_vertex_kind.assign(nv, no_index);
-    m_vertex_interior.assign(nv, no_index);
     for(Index v = 0; v < nv; ++v)
     {
       m_work.points[v] = dt.point(v);
@@ -379,8 +398,6 @@ private:
         continue;
       if(v < first_interior)
         m_vertex_kind[v] = dt.input_index(v); // surface vertex index
-      else
-        m_vertex_interior[v] = interior_id[dt.input_index(v)];
     }
     // Surface vertex -> core vertex, to state facets in core indices.
     m_surface_vertex.assign(m_surface_points.size(), no_index);
@@ -421,110 +438,61 @@ private:
 
   bool insert_and_recover()
   {
-    std::vector<char> dropped(m_interior.size(), 0);
     return dispatch_delaunay<GT>(m_options.predicates, m_options.location, m_options.visibility, [&](auto tag) {
       using D = typename decltype(tag)::type;
-      build<D>(dropped);
+      build<D>();
       state_facets();
       std::vector<Index> missing = missing_facets(m_work, m_core_facets);
       m_report.missing_facets_found = missing.size();
-      std::size_t rounds = 0;
-      while(m_options.recover_boundary && !missing.empty() && int(rounds) < m_options.recovery_rounds)
-      {
-        if(m_visitor.should_stop())
-          return false;
-        ++rounds;
-        // Interior points in the diametral ball (enlarged a little more each
-        // round) of a missing facet are in its way: drop them and rebuild.
-        const double scale = 1.0 + 0.25 * rounds;
-        std::size_t newly = drop_blockers(missing, scale, dropped);
-        if(newly == 0)
-          break;
-        m_report.points_dropped_recovery += newly;
-        build<D>(dropped);
-        state_facets();
-        missing = missing_facets(m_work, m_core_facets);
-      }
+      m_report.adjacency_errors_before = adjacency_errors(m_work);
       if(m_options.recover_boundary && !missing.empty())
-        missing = recover_by_flips(missing);
-      m_report.recovery_rounds = rounds;
+        missing = recover(missing);
+      m_report.adjacency_errors = adjacency_errors(m_work);
       m_report.facets_still_missing = missing.size();
       m_report.facets_recovered = m_report.missing_facets_found - std::min(m_report.missing_facets_found, missing.size());
-      return true;
+      return !m_visitor.should_stop();
     });
   }
 
-  // Flips, then Steiner points on the inner side, facet by facet, a few passes.
-  std::vector<Index> recover_by_flips(std::vector<Index> missing)
+  // Edges, then facets: flips, cavities, free Steiner points (recover_boundary.h).
+  std::vector<Index> recover(const std::vector<Index>& missing)
   {
-    m_report.adjacency_errors_before = adjacency_errors(m_work);
-    Facet_recovery<GT> recovery(m_work, m_surface_faces, m_vertex_kind);
-    for(int pass = 0; pass < 4 && !missing.empty(); ++pass)
+    // Facets whose vertices are all in the core, outward, in core indices.
+    std::vector<Triple> oriented;
+    std::vector<Index> facet_of;
+    for(Index f = 0; f < m_facets.size(); ++f)
     {
-      std::vector<Index> still;
-      for(Index f : missing)
-      {
-        const auto& t = m_facets[f];
-        const Index a = m_surface_vertex[t[0]], b = m_surface_vertex[t[1]], c = m_surface_vertex[t[2]];
-        if(a == no_index || b == no_index || c == no_index || !recovery.recover(a, b, c, 24, 4))
-          still.push_back(f);
-      }
-      // A later facet's flips may have helped an earlier one: re-check all.
-      missing = missing_facets(m_work, m_core_facets);
-      // What flips leave: whole patches of missing facets, re-filled as cones.
-      if(!missing.empty())
-      {
-        std::vector<Triple> oriented;
-        for(Index f : missing)
-        {
-          const auto& t = m_facets[f];
-          oriented.push_back({m_surface_vertex[t[0]], m_surface_vertex[t[1]], m_surface_vertex[t[2]]});
-        }
-        for(const std::vector<Triple>& patch : recovery.missing_patches(oriented))
-          recovery.recover_patch(patch);
-        missing = missing_facets(m_work, m_core_facets);
-      }
-      if(still.size() == missing.size() && pass > 0)
-        break;
+      const auto& t = m_facets[f];
+      const Index a = m_surface_vertex[t[0]], b = m_surface_vertex[t[1]], c = m_surface_vertex[t[2]];
+      if(a == no_index || b == no_index || c == no_index)
+        continue;
+      oriented.push_back({a, b, c});
+      facet_of.push_back(f);
     }
-    m_report.adjacency_errors = adjacency_errors(m_work);
-    m_report.steiner_points = recovery.counts().steiner_points;
-    m_report.patches_refilled = recovery.counts().patches;
-    m_report.outer_regions_left_empty = recovery.counts().regions_left_empty;
-    m_report.flips = recovery.counts().flips23 + recovery.counts().flips32;
-    return missing;
-  }
-
-  std::size_t drop_blockers(const std::vector<Index>& missing, double scale, std::vector<char>& dropped)
-  {
-    std::vector<std::array<double, 4>> balls; // centre, squared radius
+    Boundary_recovery_report br;
+    const std::vector<Index> left =
+        recover_boundary<GT>(m_work, oriented, m_surface_faces, m_vertex_kind, m_corners, br);
+    m_report.missing_edges_found = br.edges_missing;
+    m_report.edges_still_missing = br.edges_still_missing;
+    m_report.recovery_rounds = br.rounds;
+    m_report.steiner_points = br.counts.steiner_points;
+    m_report.flips = br.counts.flips23 + br.counts.edge_removals;
+    m_report.patches_refilled = br.counts.cavities;
+    m_report.outer_regions_left_empty = br.counts.outer_regions_left_empty;
+    m_report.points_dropped_recovery = br.counts.free_points_dropped;
+    // Facets whose vertices were lost are missing too.
+    std::vector<Index> out;
+    for(Index k : left)
+      out.push_back(facet_of[k]);
     for(Index f : missing)
     {
-      std::array<double, 3> c;
-      double r2;
       const auto& t = m_facets[f];
-      diametral_ball(m_surface_points[t[0]], m_surface_points[t[1]], m_surface_points[t[2]], c, r2);
-      balls.push_back({c[0], c[1], c[2], r2 * scale * scale});
+      if(m_surface_vertex[t[0]] == no_index || m_surface_vertex[t[1]] == no_index ||
+         m_surface_vertex[t[2]] == no_index)
+        out.push_back(f);
     }
-    std::size_t newly = 0;
-    for(Index i = 0; i < m_interior.size(); ++i)
-    {
-      if(dropped[i])
-        continue;
-      const double x = CGAL::to_double(m_interior[i].x()), y = CGAL::to_double(m_interior[i].y()),
-                   z = CGAL::to_double(m_interior[i].z());
-      for(const auto& b : balls)
-      {
-        const double dx = x - b[0], dy = y - b[1], dz = z - b[2];
-        if(dx * dx + dy * dy + dz * dz < b[3])
-        {
-          dropped[i] = 1;
-          ++newly;
-          break;
-        }
-      }
-    }
-    return newly;
+    std::sort(out.begin(), out.end());
+    return out;
   }
 
   // §3.8: the cut. Across the surface facets when all are faces, else the
@@ -680,7 +648,6 @@ private:
   std::vector<Point_3> m_interior;
   Working_mesh<Point_3> m_work;
   std::vector<Index> m_vertex_kind;     // core vertex -> surface vertex or no_index
-  std::vector<Index> m_vertex_interior; // core vertex -> interior point or no_index
   std::vector<Index> m_surface_vertex;  // surface vertex -> core vertex
   std::vector<Triple> m_core_facets;
   std::unordered_set<Triple, Triple_hash> m_surface_faces;

@@ -11,6 +11,9 @@
 #include <RevisedDelaunay/internal/run_stage.h>
 #include <RevisedDelaunay/internal/boundary_manifold.h>
 #include <RevisedDelaunay/internal/cube_split.h>
+#include <RevisedDelaunay/internal/coordinate_range.h>
+#include <RevisedDelaunay/internal/self_intersections.h>
+#include <RevisedDelaunay/internal/surface_preservation.h>
 
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Real_timer.h>
@@ -79,6 +82,7 @@ struct Cube_grid
     const double longest = std::max({ext[0], ext[1], ext[2]});
     if(!(longest > 0) || !std::isfinite(longest))
       throw Input_error(Input_error_kind::empty_input, "the surface's bounding box is empty or not finite");
+    check_coordinate_range(bb, "the surface");
     h = longest / g;
     for(int a = 0; a < 3; ++a)
     {
@@ -424,6 +428,123 @@ private:
     if(!m_options.snap_boundary)
       return true;
     build_incidence();
+    bool cancelled = false;
+    embedded_phase(result, "snap", [&] { cancelled = !snap_passes(result); });
+    if(cancelled)
+      return false;
+    embedded_phase(result, "relaxation", [&] { relax(result); });
+    embedded_phase(result, "feature pull", [&] { attract_to_features(result); });
+    if(m_options.preserve_volume)
+      embedded_phase(result, "volume fit", [&] { fit_volume(result); });
+    return true;
+  }
+
+  /*!
+   * Runs `moves()`, then takes back moves until the boundary crosses
+   * itself nowhere: first the vertices of the facets that cross, then the
+   * vertices of every cell left not positive by that. The state before was
+   * embedded, so this ends, at worst where it started. The vertices taken
+   * back then try half, then a quarter, of their move, checked the same
+   * way. With positive cells, an embedded boundary means an embedded mesh.
+   */
+  template <class Moves>
+  void embedded_phase(Mesh_result_3<GT>& result, const char* name, Moves moves)
+  {
+    std::vector<Point_3> base = m_mesh.points;
+    moves();
+    const std::vector<Point_3> target = m_mesh.points;
+    std::vector<std::array<Index, 3>> triangles;
+    for(const Boundary_facet& f : m_mesh.boundary)
+      triangles.push_back(f.vertices);
+    std::size_t undone = 0;
+    for(int level = 0; level < 3; ++level)
+    {
+      const std::vector<Index> back = take_back_crossings(triangles, base);
+      if(level == 0)
+        undone = back.size();
+      if(back.empty())
+        break;
+      // The state is embedded again: try part of each move taken back.
+      base = m_mesh.points;
+      const double t = 1.0 / double(2 << level);
+      for(Index v : back)
+      {
+        const Point_3 q = base[v] + t * (target[v] - base[v]);
+        if(star_positive(v, q))
+          m_mesh.points[v] = q;
+      }
+    }
+    take_back_crossings(triangles, base);
+    if(undone > 0)
+      result.notices.push_back(std::string("took back ") + std::to_string(undone) + " vertex moves of the " + name +
+                               " that made the boundary cross itself");
+  }
+
+  /// Moves vertices back to `base` until no boundary facets cross (see
+  /// `embedded_phase()`); returns the vertices moved back.
+  std::vector<Index> take_back_crossings(const std::vector<std::array<Index, 3>>& triangles,
+                                         const std::vector<Point_3>& base)
+  {
+    std::vector<Index> back;
+    for(;;)
+    {
+      const auto pairs = crossing_triangle_pairs<GT>(m_mesh.points, triangles);
+      if(pairs.empty())
+        break;
+      std::vector<Index> todo;
+      for(const auto& p : pairs)
+        for(std::size_t f : {p.first, p.second})
+          for(Index v : triangles[f])
+            if(m_mesh.points[v] != base[v])
+              todo.push_back(v);
+      if(todo.empty())
+        break; // cannot happen: facets that did not move did not cross
+      while(!todo.empty())
+      {
+        std::vector<Index> next;
+        for(Index v : todo)
+        {
+          if(m_mesh.points[v] == base[v])
+            continue;
+          m_mesh.points[v] = base[v];
+          back.push_back(v);
+          for(Index k = m_star_start[v]; k < m_star_start[v + 1]; ++k)
+          {
+            const auto& c = m_mesh.cells[m_star[k]];
+            if(!positive(c))
+              for(Index w : c)
+                if(m_mesh.points[w] != base[w])
+                  next.push_back(w);
+          }
+        }
+        todo.swap(next);
+      }
+    }
+    std::sort(back.begin(), back.end());
+    back.erase(std::unique(back.begin(), back.end()), back.end());
+    return back;
+  }
+
+  bool positive(const typename Mesh::Cell& c) const
+  {
+    return GT().orientation_3_object()(m_mesh.points[c[0]], m_mesh.points[c[1]], m_mesh.points[c[2]],
+                                       m_mesh.points[c[3]]) == CGAL::POSITIVE;
+  }
+
+  /// Whether every cell around v stays positive with v at q.
+  bool star_positive(Index v, const Point_3& q)
+  {
+    const Point_3 p = m_mesh.points[v];
+    m_mesh.points[v] = q;
+    bool ok = true;
+    for(Index k = m_star_start[v]; k < m_star_start[v + 1] && ok; ++k)
+      ok = positive(m_mesh.cells[m_star[k]]);
+    m_mesh.points[v] = p;
+    return ok;
+  }
+
+  bool snap_passes(Mesh_result_3<GT>& result)
+  {
     const std::size_t nv = m_mesh.points.size();
     std::vector<bool> done(nv, false);
     std::size_t boundary_vertices = 0;
@@ -464,10 +585,6 @@ private:
     result.notices.push_back("snapped " + std::to_string(full) + " of " + std::to_string(boundary_vertices) +
                              " boundary vertices onto the surface, " + std::to_string(partial) +
                              " part of the way");
-    relax(result);
-    attract_to_features(result);
-    if(m_options.preserve_volume)
-      fit_volume(result);
     return true;
   }
 
@@ -683,7 +800,10 @@ Mesh_result_3<> space_disassembling_mesh_3(const TriangleMesh& surface,
 {
   internal::check_granularity(options.granularity);
   const AABB_inside_oracle_3<TriangleMesh> oracle(surface);
-  return space_disassembling_mesh_3_with_oracle(oracle, options, visitor);
+  Mesh_result_3<> result = space_disassembling_mesh_3_with_oracle(oracle, options, visitor);
+  if(result.status == Mesh_status::success)
+    internal::record_missing_surface(surface, result);
+  return result;
 }
 
 template <class TriangleMesh>

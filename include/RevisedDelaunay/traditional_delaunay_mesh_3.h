@@ -9,7 +9,10 @@
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
-#include <RevisedDelaunay/internal/boundary_recovery.h>
+#include <RevisedDelaunay/internal/recovery/working_mesh.h>
+#include <RevisedDelaunay/internal/surface_preservation.h>
+#include <RevisedDelaunay/internal/coordinate_range.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
 
 #include <CGAL/Real_timer.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
@@ -61,6 +64,7 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
   sm.collect_garbage();
   if(sm.number_of_vertices() < 4)
     throw Input_error(Input_error_kind::empty_input, "the surface has fewer than 4 vertices");
+  internal::check_coordinate_range(CGAL::Polygon_mesh_processing::bbox(sm), "the surface");
 
   auto stage = [&](const char* name, auto f) {
     if(visitor.should_stop())
@@ -159,6 +163,7 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
     return result;
   }
   result.mesh = std::move(mesh);
+  internal::record_missing_surface(sm, result);
   return result;
 }
 

@@ -6,6 +6,7 @@
 #define REVISED_DELAUNAY_INTERNAL_SURFACE_CHECKS_H
 
 #include <RevisedDelaunay/Errors.h>
+#include <RevisedDelaunay/internal/coordinate_range.h>
 
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
@@ -62,6 +63,16 @@ void check_finite_points(const PointRange& points, const std::string& label)
       os << "; " << bad << " vertices are non-finite in all";
     throw Input_error(Input_error_kind::non_finite_coordinates, os.str());
   }
+}
+
+template <class PointRange>
+void check_point_range(const PointRange& points, const std::string& label)
+{
+  CGAL::Bbox_3 box;
+  for(const auto& p : points)
+    box += p.bbox();
+  if(!points.empty())
+    check_coordinate_range(box, label);
 }
 
 /// Throws `unreadable_file` if a polygon refers to a vertex that does not exist.

@@ -6,6 +6,7 @@
 #define REVISED_DELAUNAY_INTERNAL_VALIDATION_H
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
+#include <RevisedDelaunay/internal/self_intersections.h>
 
 #include <CGAL/enum.h>
 
@@ -47,6 +48,9 @@ struct Mesh_validity
   std::size_t inconsistent_edges = 0;
   /// Boundary vertices whose boundary facets form more than one fan.
   std::size_t non_manifold_vertices = 0;
+  /// Pairs of boundary facets that intersect other than at the vertices and
+  /// edges they share (exact predicates): the mesh is not embedded.
+  std::size_t boundary_self_intersections = 0;
   /// Vertices used by no (good) cell.
   std::size_t unused_vertices = 0;
   /// Entries of `neighbors` / `boundary` that disagree with `cells`:
@@ -62,13 +66,16 @@ struct Mesh_validity
 
   /*!
    * A valid mesh: well-formed, positively oriented (no inverted or flat cell),
-   * conforming, not folded, with a closed 2-manifold boundary and up-to-date
-   * adjacency. Unused vertices do not make a mesh invalid (see `is_clean()`).
+   * conforming, not folded, with a closed 2-manifold boundary that does not
+   * cross itself, and up-to-date adjacency. With positive cells, an embedded
+   * boundary means an embedded mesh (every point inside is covered once).
+   * Unused vertices do not make a mesh invalid (see `is_clean()`).
    */
   bool is_valid() const
   {
     return bad_cells == 0 && inverted_cells == 0 && flat_cells == 0 && non_conforming_facets == 0 &&
-           folded_facets == 0 && boundary_is_closed_manifold() && stale_adjacency == 0;
+           folded_facets == 0 && boundary_is_closed_manifold() && boundary_self_intersections == 0 &&
+           stale_adjacency == 0;
   }
 
   /// Valid and without unused vertices.
@@ -221,6 +228,17 @@ private:
       }
 
     check_boundary_manifold();
+    v.boundary_self_intersections = boundary_self_intersections(mesh, boundary);
+  }
+
+  static std::size_t boundary_self_intersections(const Tetrahedral_mesh_3<GT>& mesh,
+                                                 const std::vector<Boundary_facet>& facets)
+  {
+    std::vector<std::array<Index, 3>> triangles;
+    triangles.reserve(facets.size());
+    for(const Boundary_facet& f : facets)
+      triangles.push_back(f.vertices);
+    return crossing_triangle_pairs<GT>(mesh.points, triangles).size();
   }
 
   // True when the two cells see the shared facet with the same cyclic order.

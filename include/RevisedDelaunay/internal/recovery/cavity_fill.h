@@ -1,0 +1,395 @@
+// Re-filling a cavity of the working mesh: the cells of a region are
+// replaced by a cone from a point that sees every boundary face of the
+// region, a vertex of it or a free point of its kernel (a Steiner point,
+// found by an exact linear program). A cone from a point that sees every
+// face is a valid tetrahedralization of a star-shaped region.
+#ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_CAVITY_FILL_H
+#define REVISED_DELAUNAY_INTERNAL_RECOVERY_CAVITY_FILL_H
+
+#include <RevisedDelaunay/delaunay_3.h>
+#include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
+
+#include <CGAL/Gmpzf.h>
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+#ifdef RD_DEBUG_RECOVERY
+#include <cstdio>
+#endif
+
+namespace RevisedDelaunay {
+namespace internal {
+
+/// A boundary face of a region, outward (x, y, z), the cell beyond it and
+/// the region's cell it bounds.
+struct Region_face
+{
+  Index x, y, z;
+  Index across;
+  Index cell = no_index;
+};
+
+/*!
+ * A point deep in the kernel of the polyhedron bounded by the outward faces
+ * (the centre of the largest ball inside all their inner half-spaces, by
+ * CGAL's exact LP solver on the rounded planes). False if the kernel is
+ * empty or too thin to hold a ball of a billionth of the region's size.
+ */
+template <class Point_3, class Faces>
+bool kernel_point(const std::vector<Point_3>& points, const Faces& faces, Point_3& p)
+{
+  CGAL::Quadratic_program<double> lp(CGAL::SMALLER, false, 0, false, 0);
+  int row = 0;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for(const auto& f : faces)
+  {
+    double P[3][3];
+    const Index v[3] = {f[0], f[1], f[2]};
+    for(int j = 0; j < 3; ++j)
+    {
+      const Point_3& q = points[v[j]];
+      P[j][0] = CGAL::to_double(q.x());
+      P[j][1] = CGAL::to_double(q.y());
+      P[j][2] = CGAL::to_double(q.z());
+      for(int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], P[j][k]);
+        hi[k] = std::max(hi[k], P[j][k]);
+      }
+    }
+    const double u[3] = {P[1][0] - P[0][0], P[1][1] - P[0][1], P[1][2] - P[0][2]};
+    const double w[3] = {P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]};
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if(!(len > 0))
+      continue;
+    for(int k = 0; k < 3; ++k)
+      lp.set_a(k, row, n[k] / len);
+    lp.set_a(3, row, 1.0);
+    lp.set_b(row, (n[0] * P[0][0] + n[1] * P[0][1] + n[2] * P[0][2]) / len);
+    ++row;
+  }
+  if(row == 0)
+    return false;
+  const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  for(int k = 0; k < 3; ++k)
+  {
+    lp.set_l(k, true, lo[k]);
+    lp.set_u(k, true, hi[k]);
+  }
+  lp.set_u(3, true, scale);
+  lp.set_c(3, -1.0);
+  const CGAL::Quadratic_program_solution<CGAL::Gmpzf> s = CGAL::solve_linear_program(lp, CGAL::Gmpzf());
+  if(!s.is_optimal())
+    return false;
+  double x[4];
+  int k = 0;
+  for(auto it = s.variable_values_begin(); it != s.variable_values_end() && k < 4; ++it, ++k)
+    x[k] = CGAL::to_double(*it);
+  if(k < 4 || !(x[3] > 1e-9 * scale))
+    return false;
+  p = Point_3(x[0], x[1], x[2]);
+  return true;
+}
+
+template <class GT>
+class Cavity_fill
+{
+  using Point_3 = typename GT::Point_3;
+  using Cell = std::array<Index, 4>;
+
+public:
+  explicit Cavity_fill(Recovery_workspace<GT>& ws) : m_ws(ws) {}
+
+  /// The boundary faces of the region (its cells marked by the last visit).
+  void boundary(const std::vector<Index>& region, std::vector<Region_face>& out)
+  {
+    const auto& m = m_ws.mesh();
+    m_ws.new_visit();
+    for(Index c : region)
+      m_ws.mark(c);
+    out.clear();
+    for(Index c : region)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m.neighbors[c][i];
+        if(nb != no_index && m_ws.marked(nb))
+          continue;
+        out.push_back(Region_face{m.cells[c][outward_facet[i][0]], m.cells[c][outward_facet[i][1]],
+                                  m.cells[c][outward_facet[i][2]], nb, c});
+      }
+  }
+
+  /*!
+   * Replaces `region` by the cone from its vertex `apex`; while the apex
+   * misses some boundary face, the region takes the cell beyond it, unless
+   * that face is a surface facet or the cell would put one inside the
+   * region. False, the mesh untouched, when the growth is stuck.
+   */
+  bool cone_with_growth(std::vector<Index> region, Index apex)
+  {
+    const auto& m = m_ws.mesh();
+    std::vector<Region_face> faces;
+    std::vector<Index> grow;
+    for(;;)
+    {
+      boundary(region, faces);
+      grow.clear();
+      bool stuck = false;
+      for(const Region_face& f : faces)
+      {
+        if(f.x == apex || f.y == apex || f.z == apex)
+          continue;
+        if(m_ws.orient(f.x, f.y, f.z, apex) == CGAL::NEGATIVE)
+          continue;
+        if(f.across == no_index || m_ws.is_hard_face(sorted_triple(f.x, f.y, f.z)))
+        {
+#ifdef RD_DEBUG_RECOVERY
+          std::fprintf(stderr, "  cone from %u stuck at face %u %u %u (%s, orient %d) region %zu\n", apex, f.x, f.y, f.z,
+                       f.across == no_index ? "open" : "hard", int(m_ws.orient(f.x, f.y, f.z, apex)), region.size());
+#endif
+          stuck = true;
+          break;
+        }
+        grow.push_back(f.across);
+      }
+      if(stuck)
+        return false;
+      if(grow.empty())
+        break;
+      std::sort(grow.begin(), grow.end());
+      grow.erase(std::unique(grow.begin(), grow.end()), grow.end());
+      // The region's marks are still those of boundary(): a new cell must
+      // not share a surface facet with a cell already in.
+      for(Index g : grow)
+        for(int i = 0; i < 4; ++i)
+        {
+          const Index nb = m.neighbors[g][i];
+          if(nb != no_index && m_ws.marked(nb) && m_ws.is_hard_face(m.face(g, i)))
+            return false;
+        }
+      region.insert(region.end(), grow.begin(), grow.end());
+    }
+    std::vector<Cell> fresh;
+    for(const Region_face& f : faces)
+      if(f.x != apex && f.y != apex && f.z != apex)
+        fresh.push_back(Cell{f.x, f.z, f.y, apex});
+    if(!m_ws.replace(region, fresh))
+    {
+#ifdef RD_DEBUG_RECOVERY
+      std::fprintf(stderr, "  cone from %u refused by replace, region %zu\n", apex, region.size());
+#endif
+      return false;
+    }
+    ++m_ws.counts().cavities;
+    m_ws.counts().cavity_cells += region.size();
+    return true;
+  }
+
+  /*!
+   * TetGen's cavity re-tetrahedralization: the Delaunay tetrahedralization
+   * of the vertices of the outward faces `faces` (a closed region's
+   * boundary), kept where it is inside the region, goes to `fresh` if every
+   * one of `faces` (and of `required`, sorted triples inside the region) is
+   * one of its faces. Otherwise the faces it misses go to `missing` (by
+   * their position in `faces`) and the result is false.
+   */
+  bool delaunay_fill(const std::vector<Region_face>& faces, std::vector<Cell>& fresh,
+                     std::vector<std::size_t>& missing, const std::vector<Triple>& required = {})
+  {
+    const auto& m = m_ws.mesh();
+    fresh.clear();
+    missing.clear();
+    std::vector<Index> verts;
+    for(const Region_face& f : faces)
+      verts.insert(verts.end(), {f.x, f.y, f.z});
+    std::sort(verts.begin(), verts.end());
+    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+    std::vector<Point_3> pts;
+    for(Index v : verts)
+      pts.push_back(m.points[v]);
+    Delaunay_3<GT> dt(pts);
+    dt.set_reinsert_lost(false);
+    const Insert_report ir = dt.insert(pts);
+    if(ir.inserted != pts.size())
+      return false;
+    std::vector<Cell> cells;
+    for(Index c = 0; c < dt.cell_capacity(); ++c)
+    {
+      if(!dt.is_cell(c))
+        continue;
+      Cell t;
+      bool corner = false;
+      for(int i = 0; i < 4 && !corner; ++i)
+      {
+        const Index v = dt.vertex(c, i);
+        corner = dt.is_corner(v);
+        if(!corner)
+          t[i] = verts[dt.input_index(v)];
+      }
+      if(!corner)
+        cells.push_back(t);
+    }
+    // Faces of the local cells: face -> the (cell, local face) on each side.
+    std::unordered_map<Triple, std::array<std::pair<Index, int>, 2>, Triple_hash> local;
+    local.reserve(4 * cells.size());
+    for(Index k = 0; k < cells.size(); ++k)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Triple f = sorted_triple(cells[k][(i + 1) & 3], cells[k][(i + 2) & 3], cells[k][(i + 3) & 3]);
+        auto it = local.find(f);
+        if(it == local.end())
+          local.emplace(f, std::array<std::pair<Index, int>, 2>{{{k, i}, {no_index, -1}}});
+        else
+          it->second[1] = {k, i};
+      }
+    for(std::size_t k = 0; k < faces.size(); ++k)
+      if(!local.count(sorted_triple(faces[k].x, faces[k].y, faces[k].z)))
+        missing.push_back(k);
+    bool all_required = true;
+    for(const Triple& r : required)
+      all_required = all_required && local.count(r);
+    if(!missing.empty() || !all_required)
+      return false;
+    // Inside: flood from the inner side of each boundary face, never across one.
+    Face_set wall;
+    for(const Region_face& f : faces)
+      wall.insert(sorted_triple(f.x, f.y, f.z));
+    std::vector<char> inside(cells.size(), 0);
+    std::vector<Index> stack;
+    for(const Region_face& f : faces)
+      for(const auto& side : local.at(sorted_triple(f.x, f.y, f.z)))
+        if(side.first != no_index && !inside[side.first] &&
+           m_ws.orient(f.x, f.y, f.z, cells[side.first][side.second]) == CGAL::NEGATIVE)
+        {
+          inside[side.first] = 1;
+          stack.push_back(side.first);
+        }
+    while(!stack.empty())
+    {
+      const Index k = stack.back();
+      stack.pop_back();
+      for(int i = 0; i < 4; ++i)
+      {
+        const Triple f = sorted_triple(cells[k][(i + 1) & 3], cells[k][(i + 2) & 3], cells[k][(i + 3) & 3]);
+        if(wall.count(f))
+          continue;
+        for(const auto& side : local.at(f))
+          if(side.first != no_index && !inside[side.first])
+          {
+            inside[side.first] = 1;
+            stack.push_back(side.first);
+          }
+      }
+    }
+    for(Index k = 0; k < cells.size(); ++k)
+      if(inside[k])
+        fresh.push_back(cells[k]);
+    return true;
+  }
+
+  /*!
+   * `delaunay_fill()` of a region of cells, the region taking the cell
+   * beyond each boundary face the local tetrahedralization misses (never
+   * across a surface facet), until it holds them all; then it replaces the
+   * region if it has the edge `want` (if given). Free vertices inside the
+   * region are dropped.
+   */
+  bool local_delaunay(std::vector<Index> region, const std::array<Index, 2>* want)
+  {
+    const auto& m = m_ws.mesh();
+    std::vector<Region_face> faces;
+    std::vector<Cell> fresh;
+    std::vector<std::size_t> missing;
+    for(;;)
+    {
+      boundary(region, faces);
+      if(delaunay_fill(faces, fresh, missing))
+        break;
+      if(missing.empty())
+        return false;
+      std::vector<Index> grow;
+      for(std::size_t k : missing)
+      {
+        const Region_face& f = faces[k];
+        if(f.across == no_index || m_ws.is_hard_face(sorted_triple(f.x, f.y, f.z)))
+        {
+#ifdef RD_DEBUG_RECOVERY
+          std::fprintf(stderr, "  local DT misses %s face %u %u %u, region %zu\n", f.across == no_index ? "open" : "hard",
+                       f.x, f.y, f.z, region.size());
+#endif
+          return false;
+        }
+        grow.push_back(f.across);
+      }
+      std::sort(grow.begin(), grow.end());
+      grow.erase(std::unique(grow.begin(), grow.end()), grow.end());
+      boundary(region, faces); // the region's marks again
+      for(Index g : grow)
+        for(int i = 0; i < 4; ++i)
+        {
+          const Index nb = m.neighbors[g][i];
+          if(nb != no_index && m_ws.marked(nb) && m_ws.is_hard_face(m.face(g, i)))
+            return false;
+        }
+      region.insert(region.end(), grow.begin(), grow.end());
+    }
+    if(want)
+    {
+      bool has = false;
+      for(const Cell& t : fresh)
+        has = has || ((t[0] == (*want)[0] || t[1] == (*want)[0] || t[2] == (*want)[0] || t[3] == (*want)[0]) &&
+                      (t[0] == (*want)[1] || t[1] == (*want)[1] || t[2] == (*want)[1] || t[3] == (*want)[1]));
+      if(!has)
+      {
+#ifdef RD_DEBUG_RECOVERY
+        std::fprintf(stderr, "  local DT lacks the edge, region %zu\n", region.size());
+#endif
+        return false;
+      }
+    }
+    if(!m_ws.replace(region, fresh))
+      return false;
+    ++m_ws.counts().cavities;
+    m_ws.counts().cavity_cells += region.size();
+    return true;
+  }
+
+  /// Replaces `region` by the cone from a new free point of its kernel.
+  bool cone_from_kernel_point(const std::vector<Index>& region)
+  {
+    std::vector<Region_face> faces;
+    boundary(region, faces);
+    std::vector<std::array<Index, 3>> tri;
+    for(const Region_face& f : faces)
+      tri.push_back({f.x, f.y, f.z});
+    Point_3 p;
+    if(!kernel_point(m_ws.mesh().points, tri, p))
+      return false;
+    const Index s = m_ws.add_point(p);
+    std::vector<Cell> fresh;
+    for(const Region_face& f : faces)
+      fresh.push_back(Cell{f.x, f.z, f.y, s});
+    if(!m_ws.replace(region, fresh))
+    {
+      m_ws.remove_last_point();
+      return false;
+    }
+    ++m_ws.counts().steiner_points;
+    ++m_ws.counts().cavities;
+    m_ws.counts().cavity_cells += region.size();
+    return true;
+  }
+
+private:
+  Recovery_workspace<GT>& m_ws;
+};
+
+} // namespace internal
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_INTERNAL_RECOVERY_CAVITY_FILL_H

@@ -1,0 +1,138 @@
+// Insertion of a free Steiner point into the working mesh of the boundary
+// recovery: a Bowyer-Watson cavity that never crosses a surface facet,
+// shrunk until the point sees every face of it (the paper's visibility
+// check, §3.7), then re-filled as a cone from the point.
+#ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_INSERT_FREE_POINT_H
+#define REVISED_DELAUNAY_INTERNAL_RECOVERY_INSERT_FREE_POINT_H
+
+#include <RevisedDelaunay/internal/recovery/cavity_fill.h>
+#include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+namespace RevisedDelaunay {
+namespace internal {
+
+/*!
+ * Inserts the free point `p`, strictly inside one of the cells `candidates`
+ * or of their neighbours. Returns false, the mesh untouched, when no such
+ * cell holds it strictly.
+ */
+template <class GT>
+bool insert_free_point(Recovery_workspace<GT>& ws, const typename GT::Point_3& p,
+                       const std::vector<Index>& candidates)
+{
+  using Point_3 = typename GT::Point_3;
+  using Cell = std::array<Index, 4>;
+  const auto& m = ws.mesh();
+  auto holds = [&](Index c) {
+    for(int i = 0; i < 4; ++i)
+    {
+      std::array<Point_3, 4> q;
+      for(int k = 0; k < 4; ++k)
+        q[k] = m.points[m.cells[c][k]];
+      q[i] = p;
+      if(ws.orient(q[0], q[1], q[2], q[3]) != CGAL::POSITIVE)
+        return false;
+    }
+    return true;
+  };
+  Index start = no_index;
+  for(Index c : candidates)
+    if(m.alive[c] && holds(c))
+    {
+      start = c;
+      break;
+    }
+  for(std::size_t k = 0; k < candidates.size() && start == no_index; ++k)
+    if(m.alive[candidates[k]])
+      for(int i = 0; i < 4 && start == no_index; ++i)
+      {
+        const Index nb = m.neighbors[candidates[k]][i];
+        if(nb != no_index && holds(nb))
+          start = nb;
+      }
+  if(start == no_index)
+    return false;
+  const auto in_sphere = GT().side_of_oriented_sphere_3_object();
+  auto conflicts = [&](Index c) {
+    const Cell& t = m.cells[c];
+    return in_sphere(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]], p) == CGAL::ON_POSITIVE_SIDE;
+  };
+  // The conflict region, never across a surface facet.
+  std::vector<Index> cavity{start};
+  ws.new_visit();
+  ws.mark(start);
+  for(std::size_t k = 0; k < cavity.size(); ++k)
+  {
+    const Index c = cavity[k];
+    for(int i = 0; i < 4; ++i)
+    {
+      const Index nb = m.neighbors[c][i];
+      if(nb == no_index || ws.marked(nb) || ws.is_hard_face(m.face(c, i)))
+        continue;
+      ws.mark(nb);
+      if(conflicts(nb))
+        cavity.push_back(nb);
+    }
+  }
+  // Shrink until p sees every boundary face; the cell holding p stays, and
+  // so does only what is still joined to it.
+  Cavity_fill<GT> fill(ws);
+  std::vector<Region_face> faces;
+  for(;;)
+  {
+    fill.boundary(cavity, faces);
+    std::vector<Index> bad;
+    for(const Region_face& f : faces)
+      if(f.cell != start && ws.orient(m.points[f.x], m.points[f.y], m.points[f.z], p) != CGAL::NEGATIVE)
+        bad.push_back(f.cell);
+    if(bad.empty())
+      break;
+    std::sort(bad.begin(), bad.end());
+    std::vector<Index> keep;
+    for(Index c : cavity)
+      if(!std::binary_search(bad.begin(), bad.end(), c))
+        keep.push_back(c);
+    std::sort(keep.begin(), keep.end());
+    cavity.assign(1, start);
+    ws.new_visit();
+    ws.mark(start);
+    for(std::size_t k = 0; k < cavity.size(); ++k)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m.neighbors[cavity[k]][i];
+        if(nb != no_index && std::binary_search(keep.begin(), keep.end(), nb) && ws.mark(nb))
+          cavity.push_back(nb);
+      }
+  }
+  const Index s = ws.add_point(p);
+  std::vector<Cell> fresh;
+  for(const Region_face& f : faces)
+    fresh.push_back(Cell{f.x, f.z, f.y, s});
+  if(!ws.replace(cavity, fresh))
+  {
+    // A fixed vertex inside the cavity: split the cell holding p alone.
+    fresh.clear();
+    for(int i = 0; i < 4; ++i)
+    {
+      Cell t = m.cells[start];
+      t[i] = s;
+      fresh.push_back(t);
+    }
+    if(!ws.replace({start}, fresh))
+    {
+      ws.remove_last_point();
+      return false;
+    }
+  }
+  ++ws.counts().steiner_points;
+  return true;
+}
+
+} // namespace internal
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_INTERNAL_RECOVERY_INSERT_FREE_POINT_H

@@ -1,0 +1,195 @@
+// The boundary recovery of the revised mesher (paper §3.8, completed in the
+// structure of TetGen's: Si and Gärtner 2005, Si 2015): the missing surface
+// edges first, by flips, then by cavities re-filled as cones from an end of
+// the edge, then with free Steiner points near the edge; then the missing
+// facets, by flips, then by patch cavities, then with free Steiner points
+// under them. No point is ever put on the surface (TetGen's -Y). Recovered
+// edges and facets are never removed again, so each success is final.
+#ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
+#define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
+
+#include <RevisedDelaunay/internal/recovery/recover_edges.h>
+#include <RevisedDelaunay/internal/recovery/recover_facets.h>
+#include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
+#include <RevisedDelaunay/internal/recovery/working_mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <unordered_map>
+#include <vector>
+#ifdef RD_DEBUG_RECOVERY
+#include <cstdio>
+#endif
+
+namespace RevisedDelaunay {
+namespace internal {
+
+/// What `recover_boundary()` found and did.
+struct Boundary_recovery_report
+{
+  std::size_t edges_missing = 0, edges_recovered_by_flips = 0, edges_recovered_by_cavities = 0,
+              edges_recovered_with_steiner = 0, edges_still_missing = 0;
+  std::size_t facets_missing = 0, facets_recovered_by_flips = 0, facets_recovered_by_cavities = 0,
+              facets_still_missing = 0;
+  std::size_t rounds = 0;
+  Recovery_counts counts;
+};
+
+/*!
+ * Makes every facet of `facets` (outward vertex triples of core vertices)
+ * a face of `m`, the tetrahedralization of the bounding cube. `kind[v]` is
+ * the surface vertex of core vertex v or `no_index`; the first `corners`
+ * vertices are the cube's. Free Steiner points are appended to `m.points`
+ * (and `kind`). Returns the indices (into `facets`) of the facets still
+ * missing: none on a clean surface in every case tried.
+ *
+ * Limits: each flip search stops after a number of flips proportional to
+ * the cells the edge or facet crosses, and the Steiner points are at most
+ * 16 per missing facet plus 64; both only stop work on input the checks
+ * should have refused (a recovery that makes no progress stops at once).
+ */
+template <class GT, class Point_3>
+std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
+                                    const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
+                                    Boundary_recovery_report& report)
+{
+  report = Boundary_recovery_report();
+  Edge_set hard_edges;
+  for(const Triple& t : facets)
+    for(int k = 0; k < 3; ++k)
+      hard_edges.insert(edge_key(t[k], t[(k + 1) % 3]));
+  Recovery_workspace<GT> ws(m, hard_faces, hard_edges, kind, corners);
+  Edge_recovery<GT> edges(ws);
+  Facet_recovery<GT> faces(ws);
+
+  auto missing_edges = [&]() {
+    std::vector<std::array<Index, 2>> out;
+    std::vector<std::uint64_t> seen;
+    for(const Triple& t : facets)
+      for(int k = 0; k < 3; ++k)
+        seen.push_back(edge_key(t[k], t[(k + 1) % 3]));
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    for(std::uint64_t e : seen)
+    {
+      const Index a = Index(e >> 32), b = Index(e & 0xFFFFFFFFu);
+      if(!ws.has_edge(a, b))
+        out.push_back({a, b});
+    }
+    return out;
+  };
+  auto missing_facets_now = [&]() {
+    std::vector<Index> out;
+    for(Index f = 0; f < facets.size(); ++f)
+      if(!ws.has_face(facets[f][0], facets[f][1], facets[f][2]))
+        out.push_back(f);
+    return out;
+  };
+
+  std::vector<Index> missing = missing_facets_now();
+  report.facets_missing = missing.size();
+  const std::size_t steiner_budget = 16 * missing.size() + 64;
+  auto steiner_left = [&]() { return ws.counts().steiner_points < steiner_budget; };
+  auto flip_budget = [&](Index a, Index b) {
+    std::vector<Index> cells;
+    edges.segment_cavity(a, b, cells);
+    return 4 * cells.size() + 16;
+  };
+
+  // Surface edges and the two facets of each.
+  std::unordered_map<std::uint64_t, std::array<Index, 2>> edge_facets;
+  for(Index f = 0; f < facets.size(); ++f)
+    for(int k = 0; k < 3; ++k)
+    {
+      auto it = edge_facets.emplace(edge_key(facets[f][k], facets[f][(k + 1) % 3]),
+                                    std::array<Index, 2>{f, no_index});
+      if(!it.second)
+        it.first->second[1] = f;
+    }
+  std::unordered_map<std::uint64_t, int> attempts;
+  report.edges_missing = missing_edges().size();
+  std::vector<char> busy(m.points.size(), 0);
+  faces.busy_vertices = &busy;
+
+  // Rounds: edges, facets, patches, then free Steiner points by what is
+  // still missing; a round that neither recovers nor adds a point ends it.
+  for(;;)
+  {
+    ++report.rounds;
+    for(const auto& e : missing_edges())
+    {
+      if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
+        ++report.edges_recovered_by_flips;
+      else if(edges.by_cavity(e[0], e[1]))
+        ++report.edges_recovered_by_cavities;
+    }
+    missing = missing_facets_now();
+    for(Index f : missing)
+      if(faces.by_flips(facets[f][0], facets[f][1], facets[f][2], 64))
+        ++report.facets_recovered_by_flips;
+    missing = missing_facets_now();
+    if(!missing.empty())
+    {
+      busy.assign(m.points.size(), 0);
+      std::vector<Triple> oriented;
+      for(Index f : missing)
+      {
+        oriented.push_back(facets[f]);
+        for(Index v : facets[f])
+          busy[v] = 1;
+      }
+      for(const std::vector<Triple>& patch : faces.missing_patches(oriented))
+        if(faces.recover_patch(patch, 4))
+          report.facets_recovered_by_cavities += patch.size();
+      missing = missing_facets_now();
+    }
+    if(missing.empty())
+      break;
+    // Free Steiner points: by each missing edge (outside first), then under
+    // each missing facet whose edges are all there.
+    bool added = false;
+    for(const auto& e : missing_edges())
+    {
+      if(!steiner_left())
+        break;
+      const auto& fg = edge_facets.at(edge_key(e[0], e[1]));
+      int& tries = attempts[edge_key(e[0], e[1])];
+      if(fg[1] != no_index && tries < 24)
+        added = edges.add_steiner_point(e[0], e[1], facets[fg[0]], facets[fg[1]], tries++) || added;
+    }
+    for(Index f : missing)
+    {
+      if(!steiner_left())
+        break;
+      const Triple& t = facets[f];
+      if(ws.has_edge(t[0], t[1]) && ws.has_edge(t[1], t[2]) && ws.has_edge(t[2], t[0]))
+        added = faces.add_inner_point(t[0], t[1], t[2]) || added;
+    }
+    if(!added)
+      break;
+  }
+  report.edges_still_missing = missing_edges().size();
+#ifdef RD_DEBUG_RECOVERY
+  for(const auto& e : missing_edges())
+  {
+    const Segment_crossing x = edges.first_crossing(e[0], e[1]);
+    std::vector<Index> cav;
+    edges.segment_cavity(e[0], e[1], cav);
+    std::fprintf(stderr, "edge %u %u (surface %u %u) crossing %d cells %zu tries %d\n", e[0], e[1], kind[e[0]],
+                 kind[e[1]], int(x.kind), cav.size(), attempts[edge_key(e[0], e[1])]);
+  }
+  for(Index f : missing_facets_now())
+    std::fprintf(stderr, "facet %u %u %u (surface %u %u %u) edges %d%d%d\n", facets[f][0], facets[f][1], facets[f][2],
+                 kind[facets[f][0]], kind[facets[f][1]], kind[facets[f][2]], int(ws.has_edge(facets[f][0], facets[f][1])),
+                 int(ws.has_edge(facets[f][1], facets[f][2])), int(ws.has_edge(facets[f][2], facets[f][0])));
+#endif
+  missing = missing_facets_now();
+  report.facets_still_missing = missing.size();
+  report.counts = ws.counts();
+  return missing;
+}
+
+} // namespace internal
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H

@@ -1,0 +1,467 @@
+// Recovery of a missing surface edge (a, b), the first half of the boundary
+// recovery (after Si and Gärtner 2005; Si 2015, TetGen's -Y): flips along
+// the segment first, then a cavity re-filled as a cone from a or b, then a
+// free Steiner point near the segment (never on it: the surface is kept).
+#ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_EDGES_H
+#define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_EDGES_H
+
+#include <RevisedDelaunay/internal/delaunay_predicates.h>
+#include <RevisedDelaunay/internal/recovery/cavity_fill.h>
+#include <RevisedDelaunay/internal/recovery/insert_free_point.h>
+#include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace RevisedDelaunay {
+namespace internal {
+
+/// Where segment (a, b) goes first when it leaves a.
+struct Segment_crossing
+{
+  enum Kind { exists, through_face, through_edge, through_vertex, none } kind = none;
+  Index cell = no_index; ///< the cell the segment enters at a
+  int face = -1;         ///< through_face: the local face it crosses (opposite a)
+  Index u = no_index, w = no_index; ///< kind edge: the edge it crosses; kind vertex: u
+};
+
+template <class GT>
+class Edge_recovery
+{
+  using Point_3 = typename GT::Point_3;
+  using Cell = std::array<Index, 4>;
+
+public:
+  explicit Edge_recovery(Recovery_workspace<GT>& ws) : m_ws(ws), m_fill(ws) {}
+
+  /// The first simplex segment (a, b) crosses after a.
+  Segment_crossing first_crossing(Index a, Index b)
+  {
+    Segment_crossing x;
+    if(m_ws.has_edge(a, b))
+    {
+      x.kind = Segment_crossing::exists;
+      return x;
+    }
+    std::vector<Index> star;
+    m_ws.star(a, star);
+    const auto& m = m_ws.mesh();
+    for(Index c : star)
+    {
+      const int ia = m.index_of(c, a);
+      int zeros = 0, zero = -1;
+      bool inside = true;
+      for(int j = 0; j < 4 && inside; ++j)
+      {
+        if(j == ia)
+          continue;
+        std::array<Point_3, 4> q;
+        for(int k = 0; k < 4; ++k)
+          q[k] = m.points[m.cells[c][k]];
+        q[j] = m.points[b];
+        const CGAL::Orientation o = m_ws.orient(q[0], q[1], q[2], q[3]);
+        if(o == CGAL::NEGATIVE)
+          inside = false;
+        else if(o == CGAL::ZERO)
+        {
+          ++zeros;
+          zero = j;
+        }
+      }
+      if(!inside)
+        continue;
+      x.cell = c;
+      if(zeros == 0)
+      {
+        x.kind = Segment_crossing::through_face;
+        x.face = ia;
+      }
+      else if(zeros == 1)
+      {
+        // In the plane of face `zero` (which holds a): through the edge of
+        // that face opposite a.
+        x.kind = Segment_crossing::through_edge;
+        for(int j = 0; j < 4; ++j)
+          if(j != ia && j != zero)
+            (x.u == no_index ? x.u : x.w) = m.cells[c][j];
+      }
+      else
+      {
+        x.kind = Segment_crossing::through_vertex;
+        const auto collinear = GT().collinear_3_object();
+        for(int j = 0; j < 4; ++j)
+          if(j != ia && collinear(m.points[a], m.points[b], m.points[m.cells[c][j]]))
+            x.u = m.cells[c][j];
+      }
+      return x;
+    }
+    return x;
+  }
+
+  /*!
+   * Flips toward edge (a, b): the face the segment crosses first is flipped
+   * away (2-3), the edge it crosses first is removed (n-to-2(n-2), making
+   * (a, b) itself when both are on that edge's ring), from either end, then
+   * any face or edge crossed further on. At most `budget` flips.
+   */
+  /// Flips in a row that may leave the segment's cells no fewer.
+  static constexpr std::size_t stall_limit = 16;
+
+  bool by_flips(Index a, Index b, std::size_t budget)
+  {
+    // The flips need not shrink the cells along the segment at each step,
+    // but a search that has not shrunk them for a while is going round.
+    std::vector<Index> cells;
+    segment_cavity(a, b, cells);
+    std::size_t best = cells.size(), since_best = 0;
+    for(std::size_t step = 0; step < budget && since_best < stall_limit; ++step)
+    {
+      if(step > 0)
+      {
+        segment_cavity(a, b, cells);
+        if(cells.size() < best)
+          best = cells.size(), since_best = 0;
+        else
+          ++since_best;
+      }
+      bool progress = false;
+      for(int side = 0; side < 2 && !progress; ++side)
+      {
+        const Index s = side ? b : a, t = side ? a : b;
+        const Segment_crossing x = first_crossing(s, t);
+        if(x.kind == Segment_crossing::exists)
+          return true;
+        if(x.kind == Segment_crossing::through_vertex || x.kind == Segment_crossing::none)
+          return false; // a vertex on the segment: not a clean surface
+        if(x.kind == Segment_crossing::through_face)
+          progress = m_ws.flip23(x.cell, x.face) || unblock_face(x.cell, x.face, s);
+        else
+          progress = remove_crossed_edge(x.u, x.w, s, t);
+      }
+      if(!progress)
+        progress = flip_along(a, b);
+      if(!progress)
+        return m_ws.has_edge(a, b);
+    }
+    return m_ws.has_edge(a, b);
+  }
+
+  /*!
+   * The cells the open segment (a, b) meets, re-filled as a cone from a (or
+   * from b), the cavity growing across the faces the apex does not see
+   * until it is star-shaped from it. Growth stops at surface facets.
+   */
+  bool by_cavity(Index a, Index b)
+  {
+    std::vector<Index> cavity;
+    segment_cavity(a, b, cavity);
+    if(cavity.empty())
+      return false;
+    for(Index apex : {a, b})
+      if(m_fill.cone_with_growth(cavity, apex))
+        return true;
+    const std::array<Index, 2> want{a, b};
+    return m_fill.local_delaunay(cavity, &want);
+  }
+
+  /*!
+   * A free Steiner point by the segment (a, b), the edge of the outward
+   * facets f and g, off the segment along the bisector of their normals:
+   * by its midpoint, or by where it first crosses a face from a, or from
+   * b (attempts cycle through the three), outside the surface first (the
+   * cut drops it), then inside, at a quarter of the distance to the nearer
+   * end, halved every six attempts. It splits the cells along the segment,
+   * which gives flips and cavities room. Never on the segment.
+   */
+  bool add_steiner_point(Index a, Index b, const Triple& f, const Triple& g, int attempt)
+  {
+    const auto& m = m_ws.mesh();
+    double nf[3], ng[3], n[3];
+    if(!unit_normal(f, nf) || !unit_normal(g, ng))
+      return false;
+    for(int k = 0; k < 3; ++k)
+      n[k] = nf[k] + ng[k];
+    double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if(!(len > 1e-3))
+      std::copy(nf, nf + 3, n), len = 1;
+    const Point_3 &A = m.points[a], &B = m.points[b];
+    const double pa[3] = {CGAL::to_double(A.x()), CGAL::to_double(A.y()), CGAL::to_double(A.z())};
+    const double pb[3] = {CGAL::to_double(B.x()), CGAL::to_double(B.y()), CGAL::to_double(B.z())};
+    // Where on the segment: the midpoint, or the first crossing from an end.
+    double t = 0.5;
+    const int where = attempt % 3;
+    if(where != 0)
+    {
+      const Index s = where == 1 ? a : b, e = where == 1 ? b : a;
+      const Segment_crossing x = first_crossing(s, e);
+      if(x.kind == Segment_crossing::through_face)
+      {
+        const auto& c = m.cells[x.cell];
+        const Index u = c[(x.face + 1) & 3], v = c[(x.face + 2) & 3], w = c[(x.face + 3) & 3];
+        const double vs = orientation_det(m.points[u], m.points[v], m.points[w], m.points[s]);
+        const double ve = orientation_det(m.points[u], m.points[v], m.points[w], m.points[e]);
+        if(vs != ve)
+        {
+          const double ts = vs / (vs - ve); // along s -> e
+          t = where == 1 ? ts : 1 - ts;
+        }
+      }
+      else if(x.kind == Segment_crossing::through_edge)
+        t = where == 1 ? 0.25 : 0.75;
+    }
+    t = std::min(std::max(t, 0.05), 0.95);
+    const double ab[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const double lab = std::sqrt(ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2]);
+    const double side = ((attempt / 3) % 2 == 0) ? 1.0 : -1.0;
+    const double delta = side * 0.25 * std::min(t, 1 - t) * lab / double(1 << (attempt / 6)) / len;
+    // A tiny fixed skew keeps the point off axis-aligned planes of the input.
+    const double skew[3] = {0.61e-6 * lab, 0.37e-6 * lab, 0.83e-6 * lab};
+    double q[3];
+    for(int k = 0; k < 3; ++k)
+      q[k] = pa[k] + t * ab[k] + delta * n[k] + skew[k];
+    const Point_3 p(q[0], q[1], q[2]);
+    std::vector<Index> near;
+    segment_cavity(a, b, near);
+    const Index c = walk_to(p, near.empty() ? m_ws.vertex_cell(a) : near.front());
+    if(c == no_index)
+      return false;
+    near.push_back(c);
+    return insert_free_point(m_ws, p, near);
+  }
+
+  /// The alive cells the open segment (a, b) meets (touching included).
+  void segment_cavity(Index a, Index b, std::vector<Index>& out)
+  {
+    out.clear();
+    const auto& m = m_ws.mesh();
+    typename GT::Segment_3 seg(m.points[a], m.points[b]);
+    const auto do_intersect = GT().do_intersect_3_object();
+    std::vector<Index> star;
+    m_ws.star(a, star);
+    std::vector<Index> seeds;
+    for(Index c : star)
+      if(enters(c, a, b))
+        seeds.push_back(c);
+    m_ws.new_visit();
+    for(Index c : seeds)
+      if(m_ws.mark(c))
+        out.push_back(c);
+    for(std::size_t k = 0; k < out.size(); ++k)
+    {
+      const Index c = out[k];
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m.neighbors[c][i];
+        if(nb == no_index || !m_ws.mark(nb))
+          continue;
+        const int ia = m.index_of(nb, a), ib = m.index_of(nb, b);
+        bool meets;
+        if(ia >= 0)
+          meets = enters(nb, a, b);
+        else if(ib >= 0)
+          meets = enters(nb, b, a);
+        else
+        {
+          const auto& t = m.cells[nb];
+          meets = do_intersect(seg, typename GT::Tetrahedron_3(m.points[t[0]], m.points[t[1]], m.points[t[2]],
+                                                                m.points[t[3]]));
+        }
+        if(meets)
+          out.push_back(nb);
+      }
+    }
+    std::sort(out.begin(), out.end());
+  }
+
+private:
+  bool unit_normal(const Triple& f, double* n) const
+  {
+    const auto& m = m_ws.mesh();
+    double P[3][3];
+    for(int j = 0; j < 3; ++j)
+    {
+      P[j][0] = CGAL::to_double(m.points[f[j]].x());
+      P[j][1] = CGAL::to_double(m.points[f[j]].y());
+      P[j][2] = CGAL::to_double(m.points[f[j]].z());
+    }
+    const double u[3] = {P[1][0] - P[0][0], P[1][1] - P[0][1], P[1][2] - P[0][2]};
+    const double w[3] = {P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]};
+    n[0] = u[1] * w[2] - u[2] * w[1];
+    n[1] = u[2] * w[0] - u[0] * w[2];
+    n[2] = u[0] * w[1] - u[1] * w[0];
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if(!(l > 0))
+      return false;
+    for(int k = 0; k < 3; ++k)
+      n[k] /= l;
+    return true;
+  }
+
+  /*!
+   * The cell strictly holding p, by a visibility walk from `start` (the
+   * face to cross is picked in a rotating order so that the walk cannot
+   * cycle for long), or `no_index`.
+   */
+  Index walk_to(const Point_3& p, Index start) const
+  {
+    const auto& m = m_ws.mesh();
+    Index c = start;
+    if(c == no_index || !m.alive[c])
+      return no_index;
+    for(std::size_t step = 0, turn = 0; step < m.cells.size(); ++step, ++turn)
+    {
+      int exit = -1;
+      for(int k = 0; k < 4 && exit < 0; ++k)
+      {
+        const int i = int((k + turn) & 3);
+        const Index x = m.cells[c][outward_facet[i][0]], y = m.cells[c][outward_facet[i][1]],
+                    z = m.cells[c][outward_facet[i][2]];
+        if(m_ws.orient(m.points[x], m.points[y], m.points[z], p) == CGAL::POSITIVE)
+          exit = i;
+      }
+      if(exit < 0)
+        return c;
+      c = m.neighbors[c][exit];
+      if(c == no_index)
+        return no_index;
+    }
+    return no_index;
+  }
+
+  /*!
+   * The 2-3 flip of face `i` of cell `c` (holding `s`) failed: an edge of
+   * the face is reflex. Removing that edge so that the two apexes of the
+   * face get joined is the flip that unblocks it (TetGen's n-to-m flips).
+   */
+  bool unblock_face(Index c, int i, Index s)
+  {
+    const auto& m = m_ws.mesh();
+    const Index d = m.neighbors[c][i];
+    if(d == no_index)
+      return false;
+    const int j = m.neighbor_index(d, c);
+    if(j < 0)
+      return false;
+    const Index p = m.cells[d][j];
+    const std::array<Index, 3> f{m.cells[c][(i + 1) & 3], m.cells[c][(i + 2) & 3], m.cells[c][(i + 3) & 3]};
+    const std::array<Index, 2> want{s, p};
+    for(int k = 0; k < 3; ++k)
+      if(m_ws.remove_edge(f[k], f[(k + 1) % 3], &want))
+        return true;
+    return false;
+  }
+
+  /*!
+   * Removes the edge (u, w) that segment (s, t) crosses, choosing the ring
+   * triangulation that makes (s, t) if t is on the ring, else the edge from
+   * s to the ring vertex across (u, w) in the plane of (s, u, w) (the flip
+   * of a flat region), else the best one.
+   */
+  bool remove_crossed_edge(Index u, Index w, Index s, Index t)
+  {
+    std::array<Index, 2> want{s, t};
+    if(m_ws.remove_edge(u, w, &want))
+      return true;
+    std::vector<Index> cells, ring;
+    if(m_ws.edge_ring(u, w, cells, ring))
+      for(Index r : ring)
+        if(r != s && m_ws.orient(s, u, w, r) == CGAL::ZERO)
+        {
+          want = {s, r};
+          if(m_ws.remove_edge(u, w, &want))
+            return true;
+        }
+    return m_ws.remove_edge(u, w);
+  }
+
+  // Whether segment (a, b), a being a vertex of c, enters the closed cone of c at a.
+  bool enters(Index c, Index a, Index b) const
+  {
+    const auto& m = m_ws.mesh();
+    const int ia = m.index_of(c, a);
+    for(int j = 0; j < 4; ++j)
+    {
+      if(j == ia)
+        continue;
+      std::array<Point_3, 4> q;
+      for(int k = 0; k < 4; ++k)
+        q[k] = m.points[m.cells[c][k]];
+      q[j] = m.points[b];
+      if(m_ws.orient(q[0], q[1], q[2], q[3]) == CGAL::NEGATIVE)
+        return false;
+    }
+    return true;
+  }
+
+  // Whether the open segment (a, b) crosses the open triangle (x, y, z).
+  bool crosses_triangle(Index a, Index b, Index x, Index y, Index z) const
+  {
+    if(a == x || a == y || a == z || b == x || b == y || b == z)
+      return false;
+    const CGAL::Orientation oa = m_ws.orient(x, y, z, a), ob = m_ws.orient(x, y, z, b);
+    if(oa == CGAL::ZERO || ob == CGAL::ZERO || oa == ob)
+      return false;
+    const CGAL::Orientation o1 = m_ws.orient(a, b, x, y), o2 = m_ws.orient(a, b, y, z),
+                            o3 = m_ws.orient(a, b, z, x);
+    return o1 != CGAL::ZERO && o1 == o2 && o2 == o3;
+  }
+
+  // Whether the open segments (a, b) and (x, y) cross at one point.
+  bool crosses_segment(Index a, Index b, Index x, Index y) const
+  {
+    if(a == x || a == y || b == x || b == y || m_ws.orient(a, b, x, y) != CGAL::ZERO)
+      return false;
+    const auto& m = m_ws.mesh();
+    const auto coplanar_orientation = GT().coplanar_orientation_3_object();
+    const auto collinear = GT().collinear_3_object();
+    const Point_3 &A = m.points[a], &B = m.points[b], &X = m.points[x], &Y = m.points[y];
+    if(collinear(A, B, X) || collinear(A, B, Y) || collinear(X, Y, A))
+      return false;
+    return coplanar_orientation(A, B, X, Y) == CGAL::NEGATIVE && coplanar_orientation(X, Y, A, B) == CGAL::NEGATIVE;
+  }
+
+  /// Flips any face the segment crosses, or removes any edge it crosses.
+  bool flip_along(Index a, Index b)
+  {
+    std::vector<Index> cavity;
+    segment_cavity(a, b, cavity);
+    const auto& m = m_ws.mesh();
+    std::vector<std::pair<Index, int>> faces;
+    std::vector<std::pair<Index, Index>> edges;
+    for(Index c : cavity)
+    {
+      const auto t = m.cells[c];
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m.neighbors[c][i];
+        if(nb != no_index && nb > c && crosses_triangle(a, b, t[(i + 1) & 3], t[(i + 2) & 3], t[(i + 3) & 3]))
+          faces.emplace_back(c, i);
+        for(int j = i + 1; j < 4; ++j)
+          if(crosses_segment(a, b, t[i], t[j]))
+            edges.emplace_back(std::min(t[i], t[j]), std::max(t[i], t[j]));
+      }
+    }
+    for(const auto& f : faces)
+      if(m.alive[f.first] && m_ws.flip23(f.first, f.second))
+        return true;
+    for(const auto& f : faces)
+      if(m.alive[f.first] && unblock_face(f.first, f.second, m.cells[f.first][f.second]))
+        return true;
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for(const auto& e : edges)
+      if(remove_crossed_edge(e.first, e.second, a, b))
+        return true;
+    return false;
+  }
+
+  Recovery_workspace<GT>& m_ws;
+  Cavity_fill<GT> m_fill;
+};
+
+} // namespace internal
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_EDGES_H
