@@ -276,6 +276,18 @@ public:
   }
 
 private:
+  double squared_length(Index a, Index b) const
+  {
+    const auto& m = m_ws.mesh();
+    double s = 0;
+    for(int k = 0; k < 3; ++k)
+    {
+      const double d = CGAL::to_double(m.points[a][k]) - CGAL::to_double(m.points[b][k]);
+      s += d * d;
+    }
+    return s;
+  }
+
   bool unit_normal(const Triple& f, double* n) const
   {
     const auto& m = m_ws.mesh();
@@ -364,15 +376,28 @@ private:
     std::array<Index, 2> want{s, t};
     if(m_ws.remove_edge(u, w, &want))
       return true;
+    // The ring vertices nearest the plane of (s, u, w) first: in a flat or
+    // nearly flat region (a CAD face, rotated: not exactly coplanar any
+    // more) the flip that helps joins s to the vertex across (u, w).
     std::vector<Index> cells, ring;
     if(m_ws.edge_ring(u, w, cells, ring))
+    {
+      const auto& m = m_ws.mesh();
+      std::vector<std::pair<double, Index>> order;
       for(Index r : ring)
-        if(r != s && m_ws.orient(s, u, w, r) == CGAL::ZERO)
+        if(r != s)
         {
-          want = {s, r};
-          if(m_ws.remove_edge(u, w, &want))
-            return true;
+          const double vol = std::abs(orientation_det(m.points[s], m.points[u], m.points[w], m.points[r]));
+          order.emplace_back(vol / (1e-300 + squared_length(s, r) * std::sqrt(squared_length(u, w))), r);
         }
+      std::sort(order.begin(), order.end());
+      for(std::size_t k = 0; k < order.size() && k < 4; ++k)
+      {
+        want = {s, order[k].second};
+        if(m_ws.remove_edge(u, w, &want))
+          return true;
+      }
+    }
     return m_ws.remove_edge(u, w);
   }
 
