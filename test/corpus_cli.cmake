@@ -1,0 +1,27 @@
+# The corpus check in ctest (issue 13): CGAL's small and mid-size sample
+# meshes through rd_corpus: the original, two rotations and two scalings, at
+# g = 5, 10, 20, 40, the revised mesher keeping every facet and vertex and
+# both meshers giving an embedded valid mesh. scripts/corpus runs every
+# input (doc/corpus.md); the inputs it finds failing are listed there, not
+# here, until the recovery handles them.
+if(TARGET rd_corpus AND EXISTS ${RD_DATA_DIR}/meshes/femur.off)
+  set(rd_corpus_groups
+    "tiny:reference_tetrahedron.off,tet-shuffled.off,tetrahedron.off,pyramid.off,beam.off,cube_quad.off,cube_poly.off,prim.off,corner_poly.off,hedra.off,octahedron.off,cheese-box.off,cube.off,fandisk-box.off,horizons-domain.off,small_cube.off,translated-cube.off,corner.off,corner_with_sharp_edge.off,icosahedron.off,quint_tris.off,cube-shuffled.off,cube4-shuffled.off,colored_tetra.ply"
+    "small:3torus.off,star.off,P.off,torus_quad.off,hole.off,cross_quad.off,tripod.off,mpi.off,cross.off,u.off,double-torus-example.off"
+    "round:blob-closed.off,ellipsoid.off,geosphere.off,itemb.off,sphere.off,sphere.ply,sphere.stl,eight.off"
+    "cad:dragknob.off,pipe.off,part.off,mpi_triang.off"
+    "mid:helmet.off,rotor.off,cactus.off,spool.off")
+  foreach(group ${rd_corpus_groups})
+    string(REPLACE ":" ";" parts "${group}")
+    list(GET parts 0 name)
+    list(GET parts 1 files)
+    string(REPLACE "," ";" files "${files}")
+    set(paths "")
+    foreach(f ${files})
+      list(APPEND paths ${RD_DATA_DIR}/meshes/${f})
+    endforeach()
+    add_test(NAME corpus.${name} COMMAND $<TARGET_FILE:rd_corpus> --quiet ${paths})
+    set_tests_properties(corpus.${name} PROPERTIES PASS_REGULAR_EXPRESSION "summary: [0-9]+ runs, 0 broke a promise"
+                                                   TIMEOUT 900)
+  endforeach()
+endif()
