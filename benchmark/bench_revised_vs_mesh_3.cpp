@@ -294,7 +294,43 @@ void inputs_only(benchmark::internal::Benchmark* b)
 
 } // namespace
 
+// The share of the revised mesher's time that the boundary recovery takes
+// (issue 13: at most 10%), from its own stage times, on femur and armadillo
+// at g = 20 with default options. Counters: recovery_s, total_s,
+// recovery_share, facets_recovered, steiner_points (of the recovery).
+void BM_recovery_share(benchmark::State& state)
+{
+  static const char* names[] = {"femur", "armadillo"};
+  static std::map<int, Surface_mesh_3> surfaces;
+  const int i = int(state.range(0));
+  if(!surfaces.count(i))
+    surfaces.emplace(i, read_surface(std::string(RD_DATA_DIR) + "/meshes/" + names[i] + ".off"));
+  Revised_delaunay_options o;
+  o.granularity = 20;
+  double recovery = 0, total = 0;
+  Revised_delaunay_report report;
+  for(auto _ : state)
+  {
+    const Mesh_result_3<> r = revised_delaunay_mesh_3(surfaces.at(i), o, &report);
+    benchmark::DoNotOptimize(r.mesh.cells.data());
+    recovery = total = 0;
+    for(const Stage_time& t : r.stage_times)
+    {
+      total += t.seconds;
+      if(t.stage == "boundary recovery")
+        recovery += t.seconds;
+    }
+  }
+  state.SetLabel(names[i]);
+  state.counters["recovery_s"] = recovery;
+  state.counters["total_s"] = total;
+  state.counters["recovery_share"] = total > 0 ? recovery / total : 0;
+  state.counters["facets_recovered"] = double(report.facets_recovered);
+  state.counters["steiner_points"] = double(report.steiner_points);
+}
+
 BENCHMARK(BM_revised)->Apply(inputs_and_granularities);
+BENCHMARK(BM_recovery_share)->DenseRange(0, 1)->Iterations(3)->Unit(benchmark::kSecond);
 BENCHMARK(BM_mesh_3)->Apply(inputs_and_granularities);
 BENCHMARK(BM_revised_remesh)->Apply(femur_granularities_3);
 BENCHMARK(BM_mesh_3_vs_remesh)->Apply(femur_granularities);

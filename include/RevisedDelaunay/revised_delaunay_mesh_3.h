@@ -259,7 +259,8 @@ public:
     m_report = Revised_delaunay_report();
     const bool done = stage(result, "optimize surface", [&] { return optimize(result); }) &&
                       stage(result, "preset interior points", [&] { return preset(); }) &&
-                      stage(result, "Delaunay insertion and boundary recovery", [&] { return insert_and_recover(); }) &&
+                      stage(result, "Delaunay insertion", [&] { return insert(); }) &&
+                      stage(result, "boundary recovery", [&] { return recover_stage(); }) &&
                       stage(result, "cut outside tets", [&] { return cut(); }) &&
                       stage(result, "eliminate slivers", [&] { return slivers(result); });
     report = m_report;
@@ -436,22 +437,27 @@ private:
     }
   }
 
-  bool insert_and_recover()
+  bool insert()
   {
-    return dispatch_delaunay<GT>(m_options.predicates, m_options.location, m_options.visibility, [&](auto tag) {
+    dispatch_delaunay<GT>(m_options.predicates, m_options.location, m_options.visibility, [&](auto tag) {
       using D = typename decltype(tag)::type;
       build<D>();
-      state_facets();
-      std::vector<Index> missing = missing_facets(m_work, m_core_facets);
-      m_report.missing_facets_found = missing.size();
-      m_report.adjacency_errors_before = adjacency_errors(m_work);
-      if(m_options.recover_boundary && !missing.empty())
-        missing = recover(missing);
-      m_report.adjacency_errors = adjacency_errors(m_work);
-      m_report.facets_still_missing = missing.size();
-      m_report.facets_recovered = m_report.missing_facets_found - std::min(m_report.missing_facets_found, missing.size());
-      return !m_visitor.should_stop();
     });
+    state_facets();
+    return !m_visitor.should_stop();
+  }
+
+  bool recover_stage()
+  {
+    std::vector<Index> missing = missing_facets(m_work, m_core_facets);
+    m_report.missing_facets_found = missing.size();
+    m_report.adjacency_errors_before = adjacency_errors(m_work);
+    if(m_options.recover_boundary && !missing.empty())
+      missing = recover(missing);
+    m_report.adjacency_errors = adjacency_errors(m_work);
+    m_report.facets_still_missing = missing.size();
+    m_report.facets_recovered = m_report.missing_facets_found - std::min(m_report.missing_facets_found, missing.size());
+    return !m_visitor.should_stop();
   }
 
   // Edges, then facets: flips, cavities, free Steiner points (recover_boundary.h).
