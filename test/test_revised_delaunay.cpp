@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 using namespace RevisedDelaunay;
@@ -418,3 +419,76 @@ TEST(TraditionalDelaunay, ElephantHullIsAClosedManifold)
   EXPECT_EQ(r.mesh.points.size(), s.number_of_vertices());
 }
 
+
+// The Schönhardt polyhedron (test/data/schoenhardt.off, a twisted triangular
+// prism whose three side diagonals are reflex) cannot be tetrahedralized
+// without a Steiner point: the recovery must add one inside, none on the
+// surface, and keep all 8 facets.
+TEST(BoundaryRecovery, SchoenhardtPolyhedronKeepsEveryFacet)
+{
+  const Surface_mesh_3 s = read_surface(std::string(RD_TEST_DATA_DIR) + "/schoenhardt.off");
+  for(int g : {1, 2, 5, 10})
+  {
+    Revised_delaunay_options o;
+    o.granularity = g;
+    Revised_delaunay_report rep;
+    const Mesh_result_3<> r = revised_delaunay_mesh_3(s, o, &rep);
+    EXPECT_EQ(r.status, Mesh_status::success) << g << ": " << r.failure;
+    EXPECT_TRUE(r.missing_facets.empty()) << g;
+    EXPECT_TRUE(r.missing_vertices.empty()) << g;
+    const Quality_report q = quality(r, s);
+    EXPECT_TRUE(q.validity.is_valid()) << g;
+    EXPECT_EQ(q.input_facets_preserved, 8u) << g;
+    EXPECT_NEAR(q.volume_error, 0, 1e-12) << g;
+    if(rep.points_inside == 0) // nothing but the six vertices: a Steiner point is a must
+    {
+      EXPECT_GE(rep.steiner_points, 1u) << g;
+    }
+  }
+}
+
+// A run that loses facets must say so: with the recovery off, the centroid
+// cut alone loses some of femur's, and the status, the lists and the message
+// tell which.
+TEST(BoundaryRecovery, LostFacetsFailTheRun)
+{
+  Revised_delaunay_options o;
+  o.granularity = 20;
+  o.recover_boundary = false;
+  const Mesh_result_3<> r = revised_delaunay_mesh_3(surface("homer"), o);
+  EXPECT_EQ(r.status, Mesh_status::failed);
+  ASSERT_FALSE(r.missing_facets.empty());
+  EXPECT_TRUE(std::is_sorted(r.missing_facets.begin(), r.missing_facets.end()));
+  EXPECT_NE(r.failure.find("facets missing (first: facet " + std::to_string(r.missing_facets.front())),
+            std::string::npos)
+      << r.failure;
+  // The same input with the recovery keeps everything.
+  o.recover_boundary = true;
+  const Mesh_result_3<> kept = revised_delaunay_mesh_3(surface("homer"), o);
+  EXPECT_EQ(kept.status, Mesh_status::success) << kept.failure;
+  EXPECT_TRUE(kept.missing_facets.empty());
+}
+
+// The validity check sees a mesh that is not embedded: two tets, each valid
+// on its own and sharing nothing, that overlap in space.
+TEST(Validity, OverlappingTetsAreNotEmbedded)
+{
+  using P = Tetrahedral_mesh_3<>::Point_3;
+  Tetrahedral_mesh_3<> m;
+  m.points = {P(0, 0, 0), P(1, 0, 0), P(0, 1, 0), P(0, 0, 1),
+              P(0.2, 0.2, 0.2), P(1.2, 0.2, 0.2), P(0.2, 1.2, 0.2), P(0.2, 0.2, 1.2)};
+  m.cells = {{0, 1, 2, 3}, {4, 5, 6, 7}};
+  m.input_vertex.assign(m.points.size(), no_index);
+  m.update_adjacency();
+  const Mesh_validity v = check_validity(m);
+  EXPECT_EQ(v.inverted_cells, 0u);
+  EXPECT_TRUE(v.boundary_is_closed_manifold());
+  EXPECT_GT(v.boundary_self_intersections, 0u);
+  EXPECT_FALSE(v.is_valid());
+  // Moved apart, the same two tets are a valid (two-component) mesh.
+  for(Index i = 4; i < 8; ++i)
+    m.points[i] = P(m.points[i].x() + 5, m.points[i].y(), m.points[i].z());
+  const Mesh_validity apart = check_validity(m);
+  EXPECT_EQ(apart.boundary_self_intersections, 0u);
+  EXPECT_TRUE(apart.is_valid());
+}
