@@ -105,6 +105,16 @@ class Cavity_fill
 public:
   explicit Cavity_fill(Recovery_workspace<GT>& ws) : m_ws(ws) {}
 
+  /// The cells joining `apex` to the boundary faces it is not on.
+  static std::vector<Cell> cone(const std::vector<Region_face>& faces, Index apex)
+  {
+    std::vector<Cell> out;
+    for(const Region_face& f : faces)
+      if(f.x != apex && f.y != apex && f.z != apex)
+        out.push_back(Cell{f.x, f.z, f.y, apex});
+    return out;
+  }
+
   /// The boundary faces of the region (its cells marked by the last visit).
   void boundary(const std::vector<Index>& region, std::vector<Region_face>& out)
   {
@@ -132,7 +142,6 @@ public:
    */
   bool cone_with_growth(std::vector<Index> region, Index apex)
   {
-    const auto& m = m_ws.mesh();
     std::vector<Region_face> faces;
     std::vector<Index> grow;
     for(;;)
@@ -161,23 +170,10 @@ public:
         return false;
       if(grow.empty())
         break;
-      std::sort(grow.begin(), grow.end());
-      grow.erase(std::unique(grow.begin(), grow.end()), grow.end());
-      // The region's marks are still those of boundary(): a new cell must
-      // not share a surface facet with a cell already in.
-      for(Index g : grow)
-        for(int i = 0; i < 4; ++i)
-        {
-          const Index nb = m.neighbors[g][i];
-          if(nb != no_index && m_ws.marked(nb) && m_ws.is_hard_face(m.face(g, i)))
-            return false;
-        }
-      region.insert(region.end(), grow.begin(), grow.end());
+      if(!grow_region(region, grow))
+        return false;
     }
-    std::vector<Cell> fresh;
-    for(const Region_face& f : faces)
-      if(f.x != apex && f.y != apex && f.z != apex)
-        fresh.push_back(Cell{f.x, f.z, f.y, apex});
+    const std::vector<Cell> fresh = cone(faces, apex);
     if(!m_ws.replace(region, fresh))
     {
 #ifdef RD_DEBUG_RECOVERY
@@ -301,7 +297,6 @@ public:
    */
   bool local_delaunay(std::vector<Index> region, const std::array<Index, 2>* want)
   {
-    const auto& m = m_ws.mesh();
     std::vector<Region_face> faces;
     std::vector<Cell> fresh;
     std::vector<std::size_t> missing;
@@ -326,17 +321,8 @@ public:
         }
         grow.push_back(f.across);
       }
-      std::sort(grow.begin(), grow.end());
-      grow.erase(std::unique(grow.begin(), grow.end()), grow.end());
-      boundary(region, faces); // the region's marks again
-      for(Index g : grow)
-        for(int i = 0; i < 4; ++i)
-        {
-          const Index nb = m.neighbors[g][i];
-          if(nb != no_index && m_ws.marked(nb) && m_ws.is_hard_face(m.face(g, i)))
-            return false;
-        }
-      region.insert(region.end(), grow.begin(), grow.end());
+      if(!grow_region(region, grow))
+        return false;
     }
     if(want)
     {
@@ -371,10 +357,7 @@ public:
     if(!kernel_point(m_ws.mesh().points, tri, p))
       return false;
     const Index s = m_ws.add_point(p);
-    std::vector<Cell> fresh;
-    for(const Region_face& f : faces)
-      fresh.push_back(Cell{f.x, f.z, f.y, s});
-    if(!m_ws.replace(region, fresh))
+    if(!m_ws.replace(region, cone(faces, s)))
     {
       m_ws.remove_last_point();
       return false;
@@ -386,6 +369,30 @@ public:
   }
 
 private:
+  /*!
+   * Adds the cells `grow` (deduplicated) to `region`, unless one of them
+   * shares a surface facet with a cell of the region: that facet would be
+   * inside it and lost. False, the region unchanged, then.
+   */
+  bool grow_region(std::vector<Index>& region, std::vector<Index>& grow)
+  {
+    const auto& m = m_ws.mesh();
+    std::sort(grow.begin(), grow.end());
+    grow.erase(std::unique(grow.begin(), grow.end()), grow.end());
+    m_ws.new_visit();
+    for(Index c : region)
+      m_ws.mark(c);
+    for(Index g : grow)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m.neighbors[g][i];
+        if(nb != no_index && m_ws.marked(nb) && m_ws.is_hard_face(m.face(g, i)))
+          return false;
+      }
+    region.insert(region.end(), grow.begin(), grow.end());
+    return true;
+  }
+
   Recovery_workspace<GT>& m_ws;
 };
 

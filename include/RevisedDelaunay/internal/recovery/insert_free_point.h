@@ -109,13 +109,10 @@ bool insert_free_point(Recovery_workspace<GT>& ws, const typename GT::Point_3& p
       }
   }
   const Index s = ws.add_point(p);
-  std::vector<Cell> fresh;
-  for(const Region_face& f : faces)
-    fresh.push_back(Cell{f.x, f.z, f.y, s});
-  if(!ws.replace(cavity, fresh))
+  if(!ws.replace(cavity, Cavity_fill<GT>::cone(faces, s)))
   {
     // A fixed vertex inside the cavity: split the cell holding p alone.
-    fresh.clear();
+    std::vector<Cell> fresh;
     for(int i = 0; i < 4; ++i)
     {
       Cell t = m.cells[start];

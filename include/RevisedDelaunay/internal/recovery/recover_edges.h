@@ -52,25 +52,7 @@ public:
     {
       const int ia = m.index_of(c, a);
       int zeros = 0, zero = -1;
-      bool inside = true;
-      for(int j = 0; j < 4 && inside; ++j)
-      {
-        if(j == ia)
-          continue;
-        std::array<Point_3, 4> q;
-        for(int k = 0; k < 4; ++k)
-          q[k] = m.points[m.cells[c][k]];
-        q[j] = m.points[b];
-        const CGAL::Orientation o = m_ws.orient(q[0], q[1], q[2], q[3]);
-        if(o == CGAL::NEGATIVE)
-          inside = false;
-        else if(o == CGAL::ZERO)
-        {
-          ++zeros;
-          zero = j;
-        }
-      }
-      if(!inside)
+      if(!enters(c, a, b, &zeros, &zero))
         continue;
       x.cell = c;
       if(zeros == 0)
@@ -401,8 +383,13 @@ private:
     return m_ws.remove_edge(u, w);
   }
 
-  // Whether segment (a, b), a being a vertex of c, enters the closed cone of c at a.
-  bool enters(Index c, Index a, Index b) const
+  /*!
+   * Whether segment (a, b), a being a vertex of c, enters the closed cone of
+   * c at a: b on no face's outer side, a's faces taken with b for their
+   * other vertex. `zeros` counts the faces b is in the plane of, `zero` the
+   * last such vertex slot.
+   */
+  bool enters(Index c, Index a, Index b, int* zeros = nullptr, int* zero = nullptr) const
   {
     const auto& m = m_ws.mesh();
     const int ia = m.index_of(c, a);
@@ -414,24 +401,18 @@ private:
       for(int k = 0; k < 4; ++k)
         q[k] = m.points[m.cells[c][k]];
       q[j] = m.points[b];
-      if(m_ws.orient(q[0], q[1], q[2], q[3]) == CGAL::NEGATIVE)
+      const CGAL::Orientation o = m_ws.orient(q[0], q[1], q[2], q[3]);
+      if(o == CGAL::NEGATIVE)
         return false;
+      if(o == CGAL::ZERO && zeros)
+      {
+        ++*zeros;
+        *zero = j;
+      }
     }
     return true;
   }
 
-  // Whether the open segment (a, b) crosses the open triangle (x, y, z).
-  bool crosses_triangle(Index a, Index b, Index x, Index y, Index z) const
-  {
-    if(a == x || a == y || a == z || b == x || b == y || b == z)
-      return false;
-    const CGAL::Orientation oa = m_ws.orient(x, y, z, a), ob = m_ws.orient(x, y, z, b);
-    if(oa == CGAL::ZERO || ob == CGAL::ZERO || oa == ob)
-      return false;
-    const CGAL::Orientation o1 = m_ws.orient(a, b, x, y), o2 = m_ws.orient(a, b, y, z),
-                            o3 = m_ws.orient(a, b, z, x);
-    return o1 != CGAL::ZERO && o1 == o2 && o2 == o3;
-  }
 
   // Whether the open segments (a, b) and (x, y) cross at one point.
   bool crosses_segment(Index a, Index b, Index x, Index y) const
@@ -461,7 +442,7 @@ private:
       for(int i = 0; i < 4; ++i)
       {
         const Index nb = m.neighbors[c][i];
-        if(nb != no_index && nb > c && crosses_triangle(a, b, t[(i + 1) & 3], t[(i + 2) & 3], t[(i + 3) & 3]))
+        if(nb != no_index && nb > c && m_ws.segment_crosses_triangle(a, b, t[(i + 1) & 3], t[(i + 2) & 3], t[(i + 3) & 3]))
           faces.emplace_back(c, i);
         for(int j = i + 1; j < 4; ++j)
           if(crosses_segment(a, b, t[i], t[j]))

@@ -60,7 +60,7 @@ public:
             for(int j = i + 1; j < 4; ++j)
             {
               const Index d = m.cells[t][i], f = m.cells[t][j];
-              if(crosses_triangle(d, f, a, b, c))
+              if(m_ws.segment_crosses_triangle(d, f, a, b, c))
                 crossing.emplace_back(std::min(d, f), std::max(d, f));
             }
       }
@@ -303,18 +303,6 @@ private:
     return false;
   }
 
-  // Whether the open segment (d, e) crosses the open triangle (a, b, c).
-  bool crosses_triangle(Index d, Index e, Index a, Index b, Index c) const
-  {
-    if(d == a || d == b || d == c || e == a || e == b || e == c)
-      return false;
-    const CGAL::Orientation od = m_ws.orient(a, b, c, d), oe = m_ws.orient(a, b, c, e);
-    if(od == CGAL::ZERO || oe == CGAL::ZERO || od == oe)
-      return false;
-    const CGAL::Orientation o1 = m_ws.orient(d, e, a, b), o2 = m_ws.orient(d, e, b, c),
-                            o3 = m_ws.orient(d, e, c, a);
-    return o1 != CGAL::ZERO && o1 == o2 && o2 == o3;
-  }
 
   /*!
    * Which of the two components of the cavity's boundary is above the

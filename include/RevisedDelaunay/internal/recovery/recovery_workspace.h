@@ -101,6 +101,18 @@ public:
     return m_orientation(m_.points[p], m_.points[q], m_.points[r], m_.points[s]);
   }
 
+  /// Whether the open segment (d, e) crosses the open triangle (a, b, c) at one point.
+  bool segment_crosses_triangle(Index d, Index e, Index a, Index b, Index c) const
+  {
+    if(d == a || d == b || d == c || e == a || e == b || e == c)
+      return false;
+    const CGAL::Orientation od = orient(a, b, c, d), oe = orient(a, b, c, e);
+    if(od == CGAL::ZERO || oe == CGAL::ZERO || od == oe)
+      return false;
+    const CGAL::Orientation o1 = orient(d, e, a, b), o2 = orient(d, e, b, c), o3 = orient(d, e, c, a);
+    return o1 != CGAL::ZERO && o1 == o2 && o2 == o3;
+  }
+
   /// Starts a visit: `mark(c)` is then true once per cell.
   void new_visit()
   {
