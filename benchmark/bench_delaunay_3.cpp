@@ -19,7 +19,7 @@
 //
 // Run: bench_delaunay_3 --benchmark_filter='/1000000' --benchmark_repetitions=3
 #include <RevisedDelaunay/delaunay_3.h>
-#include <RevisedDelaunay/internal/disarrangement.h>
+#include <RevisedDelaunay/internal/delaunay/disarrangement.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

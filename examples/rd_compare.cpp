@@ -11,7 +11,7 @@
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 #include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
-#include <RevisedDelaunay/internal/atomic_file.h>
+#include <RevisedDelaunay/internal/io/atomic_file.h>
 
 #include <chrono>
 #include <cmath>

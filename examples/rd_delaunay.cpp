@@ -9,7 +9,7 @@
 // on stdout (progress on stderr). The insertion time excludes I/O. This file
 // is the only place where option strings become template instantiations.
 #include <RevisedDelaunay/delaunay_3.h>
-#include <RevisedDelaunay/internal/delaunay_validation.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_validation.h>
 #include <RevisedDelaunay/write_mesh.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -9,7 +9,7 @@
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 #include <RevisedDelaunay/surface_from_image.h>
 #include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
-#include <RevisedDelaunay/internal/atomic_file.h>
+#include <RevisedDelaunay/internal/io/atomic_file.h>
 
 #include <CGAL/IO/OFF.h>
 

@@ -20,10 +20,10 @@
 #include <RevisedDelaunay/Delaunay_policies.h>
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
-#include <RevisedDelaunay/internal/delaunay_validation.h>
-#include <RevisedDelaunay/internal/disarrangement.h>
-#include <RevisedDelaunay/internal/preset_points.h>
-#include <RevisedDelaunay/internal/radial_filter.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_validation.h>
+#include <RevisedDelaunay/internal/delaunay/disarrangement.h>
+#include <RevisedDelaunay/internal/revised/preset_points.h>
+#include <RevisedDelaunay/internal/revised/radial_filter.h>
 #include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>

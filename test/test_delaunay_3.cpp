@@ -3,7 +3,7 @@
 // Delaunay_triangulation_3, robustness of inexact predicates, the visibility
 // check, determinism, the API.
 #include <RevisedDelaunay/delaunay_3.h>
-#include <RevisedDelaunay/internal/delaunay_validation.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_validation.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

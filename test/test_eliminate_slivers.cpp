@@ -6,7 +6,7 @@
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/eliminate_slivers_3.h>
-#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/internal/quality/validation.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 

@@ -1,10 +1,10 @@
 // Tests of the quality report: per-tet measures, exact validity checks,
 // boundary manifoldness, Hausdorff sampling, preservation, volume, printing.
 #include <RevisedDelaunay/compute_quality_3.h>
-#include <RevisedDelaunay/internal/cube_split.h>
-#include <RevisedDelaunay/internal/hausdorff.h>
-#include <RevisedDelaunay/internal/quality_measures.h>
-#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
+#include <RevisedDelaunay/internal/quality/hausdorff.h>
+#include <RevisedDelaunay/internal/quality/quality_measures.h>
+#include <RevisedDelaunay/internal/quality/validation.h>
 
 #include "../examples/cli_report.h"
 

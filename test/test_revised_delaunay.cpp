@@ -1,7 +1,7 @@
 // Tests of the revised Delaunay mesher (paper §3) and of the traditional
 // Delaunay baseline, at library level.
 #include <RevisedDelaunay/compute_quality_3.h>
-#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/internal/quality/validation.h>
 #include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>

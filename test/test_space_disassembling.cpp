@@ -2,7 +2,7 @@
 // the mirrored split, the boundary re-mesh's accuracy, determinism, errors,
 // progress and cancellation.
 #include <RevisedDelaunay/compute_quality_3.h>
-#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/internal/quality/validation.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 

@@ -2,8 +2,8 @@
 // (Debian's python3-meshio), atomic output, and the conversions to Eigen and
 // to CGAL triangulations (including a run of tetrahedral_isotropic_remeshing).
 #include <RevisedDelaunay/convert_mesh_3.h>
-#include <RevisedDelaunay/internal/atomic_file.h>
-#include <RevisedDelaunay/internal/cube_split.h>
+#include <RevisedDelaunay/internal/io/atomic_file.h>
+#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
 #include <RevisedDelaunay/write_mesh.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -3,7 +3,7 @@
 #ifndef REVISED_DELAUNAY_DELAUNAY_POLICIES_H
 #define REVISED_DELAUNAY_DELAUNAY_POLICIES_H
 
-#include <RevisedDelaunay/internal/delaunay_predicates.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_predicates.h>
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/enum.h>

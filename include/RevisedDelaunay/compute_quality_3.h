@@ -8,9 +8,9 @@
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/Mesh_result_3.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/hausdorff.h>
-#include <RevisedDelaunay/internal/quality_measures.h>
-#include <RevisedDelaunay/internal/validation.h>
+#include <RevisedDelaunay/internal/quality/hausdorff.h>
+#include <RevisedDelaunay/internal/quality/quality_measures.h>
+#include <RevisedDelaunay/internal/quality/validation.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>

@@ -7,10 +7,10 @@
 #include <RevisedDelaunay/Delaunay_policies.h>
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/Tet_store.h>
-#include <RevisedDelaunay/internal/cube_split.h>
-#include <RevisedDelaunay/internal/delaunay_predicates.h>
-#include <RevisedDelaunay/internal/disarrangement.h>
+#include <RevisedDelaunay/internal/delaunay/Tet_store.h>
+#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_predicates.h>
+#include <RevisedDelaunay/internal/delaunay/disarrangement.h>
 
 #include <CGAL/Bbox_3.h>
 #include <CGAL/Default.h>

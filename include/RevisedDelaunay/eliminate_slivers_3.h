@@ -7,9 +7,9 @@
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/Mesher_visitor.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/flips_3.h>
-#include <RevisedDelaunay/internal/quality_measures.h>
-#include <RevisedDelaunay/internal/vertex_smoothing.h>
+#include <RevisedDelaunay/internal/slivers/flips_3.h>
+#include <RevisedDelaunay/internal/quality/quality_measures.h>
+#include <RevisedDelaunay/internal/slivers/vertex_smoothing.h>
 
 #include <algorithm>
 #include <chrono>

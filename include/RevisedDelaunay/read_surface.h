@@ -7,7 +7,7 @@
 
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/Errors.h>
-#include <RevisedDelaunay/internal/surface_checks.h>
+#include <RevisedDelaunay/internal/input/surface_checks.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>

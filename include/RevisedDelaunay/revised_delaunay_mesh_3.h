@@ -14,13 +14,13 @@
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/internal/run_stage.h>
-#include <RevisedDelaunay/internal/coordinate_range.h>
+#include <RevisedDelaunay/internal/input/coordinate_range.h>
 #include <RevisedDelaunay/internal/recovery/recover_boundary.h>
-#include <RevisedDelaunay/internal/surface_preservation.h>
-#include <RevisedDelaunay/internal/preset_points.h>
-#include <RevisedDelaunay/internal/quality_measures.h>
-#include <RevisedDelaunay/internal/radial_filter.h>
-#include <RevisedDelaunay/internal/graded_layers.h>
+#include <RevisedDelaunay/internal/quality/surface_preservation.h>
+#include <RevisedDelaunay/internal/revised/preset_points.h>
+#include <RevisedDelaunay/internal/quality/quality_measures.h>
+#include <RevisedDelaunay/internal/revised/radial_filter.h>
+#include <RevisedDelaunay/internal/revised/graded_layers.h>
 #if __has_include(<RevisedDelaunay/eliminate_slivers_3.h>)
 #include <RevisedDelaunay/eliminate_slivers_3.h>
 #define REVISED_DELAUNAY_HAS_SLIVER_ELIMINATION 1
@@ -87,7 +87,7 @@ struct Revised_delaunay_options
   Visibility visibility = Visibility::automatic;
   /// Beyond §3.4: layers of interior points under the surface, their spacing
   /// growing from the surface's edge length to h / 2
-  /// (internal/graded_layers.h).
+  /// (internal/revised/graded_layers.h).
   bool graded_layers = false;
   /// §3.6: drop interior points closer to the surface than this fraction of h.
   double surface_margin = 0.3;

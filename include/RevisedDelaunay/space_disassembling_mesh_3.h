@@ -9,11 +9,11 @@
 #include <RevisedDelaunay/Mesher_visitor.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/internal/run_stage.h>
-#include <RevisedDelaunay/internal/boundary_manifold.h>
-#include <RevisedDelaunay/internal/cube_split.h>
-#include <RevisedDelaunay/internal/coordinate_range.h>
-#include <RevisedDelaunay/internal/self_intersections.h>
-#include <RevisedDelaunay/internal/surface_preservation.h>
+#include <RevisedDelaunay/internal/quality/boundary_manifold.h>
+#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
+#include <RevisedDelaunay/internal/input/coordinate_range.h>
+#include <RevisedDelaunay/internal/quality/self_intersections.h>
+#include <RevisedDelaunay/internal/quality/surface_preservation.h>
 
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Real_timer.h>

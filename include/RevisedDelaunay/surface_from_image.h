@@ -9,9 +9,9 @@
 #include <RevisedDelaunay/Mesher_visitor.h>
 #include <RevisedDelaunay/Surface_mesh_3.h>
 #include <RevisedDelaunay/butterfly_subdivision.h>
-#include <RevisedDelaunay/internal/balloon.h>
-#include <RevisedDelaunay/internal/hausdorff.h>
-#include <RevisedDelaunay/internal/label_volume.h>
+#include <RevisedDelaunay/internal/image/balloon.h>
+#include <RevisedDelaunay/internal/quality/hausdorff.h>
+#include <RevisedDelaunay/internal/image/label_volume.h>
 #include <RevisedDelaunay/read_image.h>
 #include <RevisedDelaunay/read_surface.h>
 
@@ -387,7 +387,7 @@ struct Segmentation_measures
  * The label boundary is the marching-tetrahedra iso-surface at 0.5 of the
  * organ's binary mask (through the midpoints of the edges between inside and
  * outside voxel centres). The Hausdorff distance is sampled
- * (internal/hausdorff.h) with each axis divided by its voxel spacing, with
+ * (internal/quality/hausdorff.h) with each axis divided by its voxel spacing, with
  * at most `hausdorff_samples` samples per side (and never fewer than the
  * vertices: a sampled value misses at most `hausdorff_spacing`); 0 skips it (and the volume
  * comparison) and leaves `hausdorff_voxels` and `label_volume` at 0.

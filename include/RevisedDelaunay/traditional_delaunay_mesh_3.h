@@ -10,8 +10,8 @@
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/internal/recovery/working_mesh.h>
-#include <RevisedDelaunay/internal/surface_preservation.h>
-#include <RevisedDelaunay/internal/coordinate_range.h>
+#include <RevisedDelaunay/internal/quality/surface_preservation.h>
+#include <RevisedDelaunay/internal/input/coordinate_range.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 
 #include <CGAL/Real_timer.h>

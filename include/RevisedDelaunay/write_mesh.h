@@ -6,7 +6,7 @@
 
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/atomic_file.h>
+#include <RevisedDelaunay/internal/io/atomic_file.h>
 
 #include <CGAL/number_utils.h>
 

@@ -1,6 +1,6 @@
 // Uses the installed headers: one cube split into 5 tets has 12 boundary facets.
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/cube_split.h>
+#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
 
 int main()
 {

@@ -8,7 +8,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def cube_points(lo=0.0, hi=1.0):
-    # corner c at (c&1, (c>>1)&1, (c>>2)&1), as in internal/cube_split.h
+    # corner c at (c&1, (c>>1)&1, (c>>2)&1), as in internal/space_disassembling/cube_split.h
     return [tuple(lo + (hi - lo) * ((c >> k) & 1) for k in range(3)) for c in range(8)]
 
 

@@ -5,7 +5,7 @@
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_EDGES_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_EDGES_H
 
-#include <RevisedDelaunay/internal/delaunay_predicates.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_predicates.h>
 #include <RevisedDelaunay/internal/recovery/cavity_fill.h>
 #include <RevisedDelaunay/internal/recovery/insert_free_point.h>
 #include <RevisedDelaunay/internal/recovery/recovery_workspace.h>

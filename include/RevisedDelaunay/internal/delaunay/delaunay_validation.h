@@ -1,12 +1,12 @@
 // Checks of a Delaunay_3 with exact predicates: orientation of every tet,
 // conforming adjacency, hull, overlap by volumes, and the empty-sphere
 // property on every interior face (or on a seeded random sample of them).
-#ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_VALIDATION_H
-#define REVISED_DELAUNAY_INTERNAL_DELAUNAY_VALIDATION_H
+#ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_DELAUNAY_VALIDATION_H
+#define REVISED_DELAUNAY_INTERNAL_DELAUNAY_DELAUNAY_VALIDATION_H
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/delaunay_predicates.h>
-#include <RevisedDelaunay/internal/disarrangement.h>
+#include <RevisedDelaunay/internal/delaunay/delaunay_predicates.h>
+#include <RevisedDelaunay/internal/delaunay/disarrangement.h>
 
 #include <CGAL/Bbox_3.h>
 #include <CGAL/enum.h>
@@ -126,4 +126,4 @@ Delaunay_validation validate_delaunay(const DT& dt, std::size_t max_faces = 0, s
 } // namespace internal
 } // namespace RevisedDelaunay
 
-#endif // REVISED_DELAUNAY_INTERNAL_DELAUNAY_VALIDATION_H
+#endif // REVISED_DELAUNAY_INTERNAL_DELAUNAY_DELAUNAY_VALIDATION_H

@@ -1,7 +1,7 @@
 // Flat storage of tetrahedra in the spirit of geogram: four vertex indices
 // and four neighbour indices per tet, a visit stamp, and a free list.
-#ifndef REVISED_DELAUNAY_INTERNAL_TET_STORE_H
-#define REVISED_DELAUNAY_INTERNAL_TET_STORE_H
+#ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_TET_STORE_H
+#define REVISED_DELAUNAY_INTERNAL_DELAUNAY_TET_STORE_H
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 
@@ -118,4 +118,4 @@ struct Tet_store
 } // namespace internal
 } // namespace RevisedDelaunay
 
-#endif // REVISED_DELAUNAY_INTERNAL_TET_STORE_H
+#endif // REVISED_DELAUNAY_INTERNAL_DELAUNAY_TET_STORE_H

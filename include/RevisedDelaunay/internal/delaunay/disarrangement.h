@@ -1,8 +1,8 @@
 // Seeded random numbers that are identical with every standard library:
 // std::mt19937_64 is specified bit for bit, the distributions are not, so the
 // mapping to doubles is ours.
-#ifndef REVISED_DELAUNAY_INTERNAL_DISARRANGEMENT_H
-#define REVISED_DELAUNAY_INTERNAL_DISARRANGEMENT_H
+#ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_DISARRANGEMENT_H
+#define REVISED_DELAUNAY_INTERNAL_DELAUNAY_DISARRANGEMENT_H
 
 #include <cstdint>
 #include <random>
@@ -30,4 +30,4 @@ private:
 } // namespace internal
 } // namespace RevisedDelaunay
 
-#endif // REVISED_DELAUNAY_INTERNAL_DISARRANGEMENT_H
+#endif // REVISED_DELAUNAY_INTERNAL_DELAUNAY_DISARRANGEMENT_H

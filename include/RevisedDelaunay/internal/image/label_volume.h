@@ -7,7 +7,7 @@
 
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/read_image.h>
-#include <RevisedDelaunay/internal/cube_split.h>
+#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 

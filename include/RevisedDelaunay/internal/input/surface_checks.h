@@ -6,7 +6,7 @@
 #define REVISED_DELAUNAY_INTERNAL_SURFACE_CHECKS_H
 
 #include <RevisedDelaunay/Errors.h>
-#include <RevisedDelaunay/internal/coordinate_range.h>
+#include <RevisedDelaunay/internal/input/coordinate_range.h>
 
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/Polygon_mesh_processing/border.h>

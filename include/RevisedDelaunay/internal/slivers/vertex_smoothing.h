@@ -7,8 +7,8 @@
 #ifndef REVISED_DELAUNAY_INTERNAL_VERTEX_SMOOTHING_H
 #define REVISED_DELAUNAY_INTERNAL_VERTEX_SMOOTHING_H
 
-#include <RevisedDelaunay/internal/flips_3.h>
-#include <RevisedDelaunay/internal/quality_measures.h>
+#include <RevisedDelaunay/internal/slivers/flips_3.h>
+#include <RevisedDelaunay/internal/quality/quality_measures.h>
 
 #include <algorithm>
 #include <array>

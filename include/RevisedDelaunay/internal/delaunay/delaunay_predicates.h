@@ -1,8 +1,8 @@
 // Semi-static floating-point filters and plain-double evaluations of the two
 // predicates of the Delaunay core: orientation and in-sphere. The filters let
 // the exact policy count how often arithmetic had to go beyond double.
-#ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_PREDICATES_H
-#define REVISED_DELAUNAY_INTERNAL_DELAUNAY_PREDICATES_H
+#ifndef REVISED_DELAUNAY_INTERNAL_DELAUNAY_DELAUNAY_PREDICATES_H
+#define REVISED_DELAUNAY_INTERNAL_DELAUNAY_DELAUNAY_PREDICATES_H
 
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Simple_cartesian.h>
@@ -196,4 +196,4 @@ inline bool interval_in_sphere_is_certain(const P& p, const P& q, const P& r, co
 } // namespace internal
 } // namespace RevisedDelaunay
 
-#endif // REVISED_DELAUNAY_INTERNAL_DELAUNAY_PREDICATES_H
+#endif // REVISED_DELAUNAY_INTERNAL_DELAUNAY_DELAUNAY_PREDICATES_H

@@ -6,7 +6,7 @@
 
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/Surface_mesh_3.h>
-#include <RevisedDelaunay/internal/label_volume.h>
+#include <RevisedDelaunay/internal/image/label_volume.h>
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

@@ -6,7 +6,7 @@
 #define REVISED_DELAUNAY_INTERNAL_VALIDATION_H
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/self_intersections.h>
+#include <RevisedDelaunay/internal/quality/self_intersections.h>
 
 #include <CGAL/enum.h>
 

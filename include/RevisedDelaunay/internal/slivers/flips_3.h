@@ -11,7 +11,7 @@
 #define REVISED_DELAUNAY_INTERNAL_FLIPS_3_H
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
-#include <RevisedDelaunay/internal/quality_measures.h>
+#include <RevisedDelaunay/internal/quality/quality_measures.h>
 
 #include <CGAL/enum.h>
 

@@ -5,7 +5,7 @@
 #define REVISED_DELAUNAY_INTERNAL_GRADED_LAYERS_H
 
 #include <RevisedDelaunay/AABB_inside_oracle_3.h>
-#include <RevisedDelaunay/internal/radial_filter.h>
+#include <RevisedDelaunay/internal/revised/radial_filter.h>
 
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 
