@@ -2,12 +2,17 @@
 //
 //   rd_delaunay POINTS.xyz [--predicates exact|inexact] [--jitter X]
 //               [--location walk|grid] [--visibility on|off] [--seed N]
-//               [--output OUT.mesh] [--report text|json] [--quiet]
+//               [--order sorted|input] [--output OUT.mesh] [--report text|json] [--quiet]
+//
+// --order input inserts the points in the file's order (the paper's scan
+// order for a grid written row by row), not in BRIO/Hilbert order.
 //
 // Reads one point per line (x y z; blank lines and lines starting with '#'
 // are skipped), inserts them into the bounding cube and prints the statistics
-// on stdout (progress on stderr). The insertion time excludes I/O. This file
-// is the only place where option strings become template instantiations.
+// on stdout (progress on stderr). The insertion time excludes I/O. Option
+// strings become template instantiations in cli_policies.h.
+#include "cli_policies.h"
+
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/internal/delaunay/delaunay_validation.h>
 #include <RevisedDelaunay/write_mesh.h>
@@ -33,7 +38,7 @@ namespace {
 struct Options
 {
   std::string input, output;
-  bool exact = true, grid = false, json = false, quiet = false;
+  bool exact = true, grid = false, json = false, quiet = false, sorted = true;
   int visibility = -1; // -1: the policy's default
   double jitter = 0.0;
   std::uint64_t seed = 0;
@@ -103,6 +108,13 @@ Options parse(int argc, char** argv)
     }
     else if(a == "--quiet")
       o.quiet = true;
+    else if(a == "--order")
+    {
+      const std::string v = value(i);
+      if(v != "sorted" && v != "input")
+        usage_error("--order must be sorted or input, not '" + v + "'");
+      o.sorted = (v == "sorted");
+    }
     else if(!a.empty() && a[0] == '-')
       usage_error("unknown option '" + a + "'");
     else if(o.input.empty())
@@ -112,8 +124,8 @@ Options parse(int argc, char** argv)
   }
   if(o.input.empty())
     usage_error("usage: rd_delaunay POINTS.xyz [--predicates exact|inexact] [--jitter X] "
-                "[--location walk|grid] [--visibility on|off] [--seed N] [--output OUT.mesh] "
-                "[--report text|json]");
+                "[--location walk|grid] [--visibility on|off] [--seed N] [--order sorted|input] "
+                "[--output OUT.mesh] [--report text|json]");
   if(!o.output.empty())
     RD::output_format_from_path(o.output); // reject a bad extension before the work
   return o;
@@ -159,6 +171,7 @@ template <class DT>
 int run(const Options& o, const std::vector<Point>& pts)
 {
   DT dt(pts);
+  dt.set_spatial_sort(o.sorted);
   RD::Disarrangement_options jitter;
   jitter.magnitude = o.jitter;
   jitter.seed = o.seed;
@@ -190,7 +203,10 @@ int run(const Options& o, const std::vector<Point>& pts)
       {"filter_failures", double(s.predicates.filter_failures)},
       {"visibility_repairs", double(s.visibility_repairs)},
       {"repaired_cavities", double(s.repaired_cavities)},
+      {"locations", double(s.walks)},
       {"walk_steps", double(s.walk_steps)},
+      {"location_tests", double(s.location_tests)},
+      {"steps_per_location", s.walks ? double(s.walk_steps + s.location_tests) / double(s.walks) : 0.0},
       {"walk_fallbacks", double(s.walk_fallbacks)},
       {"flat_or_inverted_created", double(s.flat_or_inverted_created)},
       {"inverted_tets", double(v.inverted)},
@@ -235,24 +251,6 @@ int run(const Options& o, const std::vector<Point>& pts)
   return EXIT_SUCCESS;
 }
 
-// The one place where strings become instantiations.
-template <class Pred, class Loc>
-int dispatch_cavity(const Options& o, const std::vector<Point>& pts)
-{
-  const bool on = o.visibility < 0 ? !Pred::is_exact : o.visibility == 1;
-  if(on)
-    return run<RD::Delaunay_3<K, Pred, Loc, RD::Visibility_check>>(o, pts);
-  return run<RD::Delaunay_3<K, Pred, Loc, RD::No_visibility_check>>(o, pts);
-}
-
-template <class Pred>
-int dispatch_location(const Options& o, const std::vector<Point>& pts)
-{
-  if(o.grid)
-    return dispatch_cavity<Pred, RD::Grid_location>(o, pts);
-  return dispatch_cavity<Pred, RD::Walk_location>(o, pts);
-}
-
 } // namespace
 
 int main(int argc, char** argv)
@@ -261,9 +259,14 @@ int main(int argc, char** argv)
   {
     const Options o = parse(argc, argv);
     const std::vector<Point> pts = read_xyz(o.input);
-    if(o.exact)
-      return dispatch_location<RD::Exact_predicates>(o, pts);
-    return dispatch_location<RD::Inexact_predicates>(o, pts);
+    RD::cli::Policy_choice choice; // strings become instantiations in cli_policies.h
+    choice.predicates = o.exact ? "exact" : "inexact";
+    choice.location = o.grid ? "grid" : "walk";
+    choice.visibility = o.visibility < 0 ? "auto" : (o.visibility == 1 ? "on" : "off");
+    return RD::cli::with_core_policies(choice, [&](auto tag) {
+      using P = typename decltype(tag)::type;
+      return run<RD::Delaunay_3<K, typename P::Predicates, typename P::Location, typename P::Cavity>>(o, pts);
+    });
   }
   catch(const std::exception& e)
   {

@@ -1,6 +1,7 @@
 // rd_mesh: meshes a closed surface with the library's algorithms and reports
 // the quality. See `rd_mesh --help`.
 #include "cli_common.h"
+#include "cli_policies.h"
 #include "cli_report.h"
 
 #include <RevisedDelaunay/compute_quality_3.h>
@@ -75,6 +76,7 @@ struct Options
   bool quiet = false;
   bool allow_missing_facets = false;
   Revised_delaunay_options revised;
+  RevisedDelaunay::cli::Policy_choice policies;
   bool drop_outside = false;
   std::optional<long> label;
   std::optional<double> threshold;
@@ -142,21 +144,21 @@ Options parse(int argc, char** argv)
       const std::string v = value();
       if(v != "exact" && v != "inexact")
         throw rd_cli::Usage_error("unknown predicates '" + v + "' (expected exact or inexact)");
-      o.revised.predicates = (v == "exact") ? Predicates::exact : Predicates::inexact;
+      o.policies.predicates = v;
     }
     else if(a == "--location")
     {
       const std::string v = value();
       if(v != "walk" && v != "grid")
         throw rd_cli::Usage_error("unknown location '" + v + "' (expected walk or grid)");
-      o.revised.location = (v == "walk") ? Location::walk : Location::grid;
+      o.policies.location = v;
     }
     else if(a == "--visibility")
     {
       const std::string v = value();
       if(v != "auto" && v != "on" && v != "off")
         throw rd_cli::Usage_error("unknown visibility '" + v + "' (expected auto, on or off)");
-      o.revised.visibility = (v == "auto") ? Visibility::automatic : (v == "on" ? Visibility::on : Visibility::off);
+      o.policies.visibility = v;
     }
     else if(a == "--slivers")
     {
@@ -229,7 +231,9 @@ Mesh_result_3<> run_algorithm(const std::string& algorithm, const Surface_mesh_3
     Revised_delaunay_options ro = o.revised;
     ro.granularity = o.granularity;
     ro.seed = unsigned(o.seed);
-    return revised_delaunay_mesh_3(surface, ro, visitor);
+    return cli::with_core_policies(o.policies, [&](auto policies) {
+      return revised_delaunay_mesh_3<CGAL::Default, typename decltype(policies)::type>(surface, ro, visitor);
+    });
   }
   Traditional_delaunay_options to;
   to.drop_outside_tets = o.drop_outside;

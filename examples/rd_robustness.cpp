@@ -16,6 +16,8 @@
 // The markdown summary table goes to stdout, progress to stderr. A run that
 // crashes or hangs is recorded and classified; the tool itself goes on.
 // POSIX only (fork, pipe, waitpid, alarm, setrlimit).
+#include "cli_policies.h"
+
 #include <RevisedDelaunay/AABB_inside_oracle_3.h>
 #include <RevisedDelaunay/Delaunay_policies.h>
 #include <RevisedDelaunay/Surface_mesh_3.h>
@@ -573,21 +575,14 @@ Record run_core(const Input& in, const Task& t)
 
 Record run_task(const Input& in, const Task& t)
 {
-  auto with_vis = [&](auto pred, auto loc) {
-    using P = typename decltype(pred)::type;
-    using L = typename decltype(loc)::type;
-    if(t.visibility)
-      return run_core<RD::Delaunay_3<K, P, L, RD::Visibility_check>>(in, t);
-    return run_core<RD::Delaunay_3<K, P, L, RD::No_visibility_check>>(in, t);
-  };
-  auto with_loc = [&](auto pred) {
-    if(t.grid)
-      return with_vis(pred, RD::internal::Type_tag<RD::Grid_location>());
-    return with_vis(pred, RD::internal::Type_tag<RD::Walk_location>());
-  };
-  if(t.exact)
-    return with_loc(RD::internal::Type_tag<RD::Exact_predicates>());
-  return with_loc(RD::internal::Type_tag<RD::Inexact_predicates>());
+  RD::cli::Policy_choice choice;
+  choice.predicates = t.exact ? "exact" : "inexact";
+  choice.location = t.grid ? "grid" : "walk";
+  choice.visibility = t.visibility ? "on" : "off";
+  return RD::cli::with_core_policies(choice, [&](auto tag) {
+    using P = typename decltype(tag)::type;
+    return run_core<RD::Delaunay_3<K, typename P::Predicates, typename P::Location, typename P::Cavity>>(in, t);
+  });
 }
 
 // --- child processes ----------------------------------------------------------------

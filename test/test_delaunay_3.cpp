@@ -6,6 +6,7 @@
 #include <RevisedDelaunay/internal/delaunay/delaunay_validation.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Timer.h>
 
@@ -150,8 +151,8 @@ TEST(Delaunay3Predicates, FilteredSignsAgreeWithTheKernel)
       else
         q = Point(rng.uniform01(), rng.uniform01(), rng.uniform01());
     }
-    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], c), CGAL::orientation(p[0], p[1], p[2], p[3]));
-    ASSERT_EQ(pred.side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4], c),
+    ASSERT_EQ(pred.orientation(K(), p[0], p[1], p[2], p[3], c), CGAL::orientation(p[0], p[1], p[2], p[3]));
+    ASSERT_EQ(pred.side_of_oriented_sphere(K(), p[0], p[1], p[2], p[3], p[4], c),
               CGAL::side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4]));
   }
   EXPECT_EQ(c.orientation_calls, 200000u);
@@ -174,7 +175,7 @@ TEST(Delaunay3Predicates, ExactEvaluationsAreTheUndecidedFilterFailures)
     Point p[4];
     for(Point& q : p)
       q = Point(dyadic(), dyadic(), 2.0);
-    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], flat), CGAL::ZERO);
+    ASSERT_EQ(pred.orientation(K(), p[0], p[1], p[2], p[3], flat), CGAL::ZERO);
   }
   EXPECT_EQ(flat.filter_failures, 500u);
   EXPECT_EQ(flat.exact_evaluations, 0u);
@@ -188,7 +189,7 @@ TEST(Delaunay3Predicates, ExactEvaluationsAreTheUndecidedFilterFailures)
       const double x = dyadic(), y = dyadic();
       q = Point(x, y, 1.0 - x - y); // exact: the plane x + y + z = 1
     }
-    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], blurred), CGAL::ZERO);
+    ASSERT_EQ(pred.orientation(K(), p[0], p[1], p[2], p[3], blurred), CGAL::ZERO);
     // signed permutations of (a, b, c), shifted: five integer points of one sphere
     const double a = std::floor(1e4 + 9e4 * rng.uniform01()), b = std::floor(1e4 + 9e4 * rng.uniform01()),
                  c = std::floor(1e4 + 9e4 * rng.uniform01()), o = 1e5;
@@ -196,7 +197,7 @@ TEST(Delaunay3Predicates, ExactEvaluationsAreTheUndecidedFilterFailures)
                         Point(o + a, o - b, c)};
     if(CGAL::orientation(s[0], s[1], s[2], s[3]) == CGAL::ZERO)
       continue;
-    ASSERT_EQ(pred.side_of_oriented_sphere(s[0], s[1], s[2], s[3], s[4], blurred), CGAL::ON_ORIENTED_BOUNDARY);
+    ASSERT_EQ(pred.side_of_oriented_sphere(K(), s[0], s[1], s[2], s[3], s[4], blurred), CGAL::ON_ORIENTED_BOUNDARY);
   }
   EXPECT_LE(blurred.exact_evaluations, blurred.filter_failures);
   EXPECT_GT(blurred.exact_evaluations, 500u);
@@ -205,7 +206,7 @@ TEST(Delaunay3Predicates, ExactEvaluationsAreTheUndecidedFilterFailures)
   for(int it = 0; it < 1000; ++it)
   {
     const Point p[4] = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0.25, 0.25, 0.5 + rng.uniform01())};
-    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], separated), CGAL::POSITIVE);
+    ASSERT_EQ(pred.orientation(K(), p[0], p[1], p[2], p[3], separated), CGAL::POSITIVE);
   }
   EXPECT_EQ(separated.filter_failures, 0u);
   EXPECT_EQ(separated.exact_evaluations, 0u);
@@ -233,8 +234,8 @@ TEST(Delaunay3Predicates, StaticFilterAgreesWithTheKernel)
       else
         q = Point(3 * rng.uniform01(), 3 * rng.uniform01(), 3 * rng.uniform01());
     }
-    ASSERT_EQ(pred.orientation(p[0], p[1], p[2], p[3], c), CGAL::orientation(p[0], p[1], p[2], p[3]));
-    ASSERT_EQ(pred.side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4], c),
+    ASSERT_EQ(pred.orientation(K(), p[0], p[1], p[2], p[3], c), CGAL::orientation(p[0], p[1], p[2], p[3]));
+    ASSERT_EQ(pred.side_of_oriented_sphere(K(), p[0], p[1], p[2], p[3], p[4], c),
               CGAL::side_of_oriented_sphere(p[0], p[1], p[2], p[3], p[4]));
     const double fast = RD::internal::in_sphere_det_fast(p[0], p[1], p[2], p[3], p[4]);
     const double full = RD::internal::in_sphere_det(p[0], p[1], p[2], p[3], p[4], nullptr);
@@ -245,8 +246,77 @@ TEST(Delaunay3Predicates, StaticFilterAgreesWithTheKernel)
   RD::Exact_predicates off;
   off.set_coordinate_extent(1e40);
   const Point a(0, 0, 0), b(1, 0, 0), d(0, 1, 0), e(0, 0, 1), f(1e-20, 1e-20, 1e-20);
-  EXPECT_EQ(off.orientation(a, b, d, e, c), CGAL::POSITIVE);
-  EXPECT_EQ(off.side_of_oriented_sphere(a, b, d, e, f, c), CGAL::side_of_oriented_sphere(a, b, d, e, f));
+  EXPECT_EQ(off.orientation(K(), a, b, d, e, c), CGAL::POSITIVE);
+  EXPECT_EQ(off.side_of_oriented_sphere(K(), a, b, d, e, f, c), CGAL::side_of_oriented_sphere(a, b, d, e, f));
+}
+
+// --- the background grid (§3.7) ----------------------------------------------------
+
+// After every insertion, each living cell is in the bucket of its centroid,
+// once, and no bucket holds anything else; the grid locates every point.
+TEST(Delaunay3Grid, BucketsFollowEveryCavity)
+{
+  RD::internal::Portable_random rng(11);
+  std::vector<Point> pts;
+  for(int i = 0; i < 400; ++i)
+    pts.emplace_back(rng.uniform01(), rng.uniform01(), rng.uniform01());
+  for(int i = 0; i < 4; ++i)
+    for(int j = 0; j < 4; ++j)
+      for(int k = 0; k < 4; ++k)
+        pts.emplace_back(i / 3.0, j / 3.0, k / 3.0); // degenerate: co-spherical
+  RD::Delaunay_3<K, RD::Exact_predicates, RD::Grid_location> dt(pts);
+  dt.set_spatial_sort(false);
+  // The grid's size is set by the first batch: announce them all first.
+  dt.insert(std::vector<Point>(pts.begin(), pts.begin() + 1));
+  ASSERT_TRUE(dt.locator().is_consistent(dt));
+  for(std::size_t i = 1; i < pts.size(); ++i)
+  {
+    const RD::Insert_report r = dt.insert(std::vector<Point>(1, pts[i]));
+    ASSERT_EQ(r.inserted, 1u) << i;
+    ASSERT_TRUE(dt.locator().is_consistent(dt)) << "after point " << i;
+  }
+  const auto v = validate_delaunay(dt);
+  EXPECT_EQ(v.inverted + v.flat + v.non_conforming + v.non_delaunay, 0u);
+
+  // One batch in scan order: the buckets decide most locations.
+  RD::Delaunay_3<K, RD::Exact_predicates, RD::Grid_location> batch(pts);
+  batch.set_spatial_sort(false);
+  batch.insert(pts);
+  EXPECT_TRUE(batch.locator().is_consistent(batch));
+  EXPECT_GT(batch.locator().resolution(), 1);
+  EXPECT_GT(batch.statistics().location_tests, 0u);
+  const auto w = validate_delaunay(batch);
+  EXPECT_EQ(w.inverted + w.flat + w.non_conforming + w.non_delaunay, 0u);
+}
+
+// --- the core over another kernel: Epeck ---------------------------------------------
+
+// Both predicate models over Epeck: the exact one on a degenerate grid (every
+// sign from Epeck's own predicates) must give a Delaunay tetrahedralization,
+// the inexact one (the same formulas in double) a valid one on random points.
+TEST(Delaunay3Traits, EpeckCoreWithBothPredicateModels)
+{
+  using EK = CGAL::Epeck;
+  std::vector<EK::Point_3> grid, random;
+  for(int i = 0; i < 6; ++i)
+    for(int j = 0; j < 6; ++j)
+      for(int k = 0; k < 6; ++k)
+        grid.emplace_back(i, j, k); // co-spherical and co-planar everywhere
+  RD::internal::Portable_random rng(7);
+  for(int i = 0; i < 300; ++i)
+    random.emplace_back(rng.uniform01(), rng.uniform01(), rng.uniform01());
+
+  RD::Delaunay_3<EK> exact(grid);
+  EXPECT_EQ(exact.insert(grid).inserted, grid.size());
+  const auto v = validate_delaunay(exact);
+  EXPECT_EQ(v.inverted + v.flat + v.non_conforming + v.non_delaunay, 0u);
+  EXPECT_GT(v.faces_checked, 0u);
+  EXPECT_GT(exact.statistics().predicates.in_sphere_calls, 0u);
+
+  RD::Delaunay_3<EK, RD::Inexact_predicates> inexact(random);
+  EXPECT_EQ(inexact.insert(random).inserted, random.size());
+  const auto w = validate_delaunay(inexact);
+  EXPECT_EQ(w.inverted + w.flat + w.non_conforming, 0u);
 }
 
 // --- exact predicates, no jitter ------------------------------------------------
@@ -632,20 +702,20 @@ double inflation = 1.0;
 struct Inflated_sphere_predicates
 {
   static constexpr bool is_exact = false;
-  template <class P>
-  CGAL::Orientation orientation(const P& p, const P& q, const P& r, const P& s,
+  template <class GT, class P>
+  CGAL::Orientation orientation(const GT& gt, const P& p, const P& q, const P& r, const P& s,
                                 RD::Predicate_counters& c) const
   {
     ++c.orientation_calls;
-    return CGAL::orientation(p, q, r, s);
+    return gt.orientation_3_object()(p, q, r, s);
   }
-  template <class P>
-  CGAL::Oriented_side side_of_oriented_sphere(const P& p, const P& q, const P& r, const P& s, const P& t,
-                                              RD::Predicate_counters& c) const
+  template <class GT, class P>
+  CGAL::Oriented_side side_of_oriented_sphere(const GT& gt, const P& p, const P& q, const P& r, const P& s,
+                                              const P& t, RD::Predicate_counters& c) const
   {
     ++c.in_sphere_calls;
     if(inflation == 1.0)
-      return CGAL::side_of_oriented_sphere(p, q, r, s, t);
+      return gt.side_of_oriented_sphere_3_object()(p, q, r, s, t);
     const P o = CGAL::circumcenter(p, q, r, s);
     const double r2 = CGAL::squared_distance(o, p);
     return CGAL::squared_distance(o, t) < inflation * inflation * r2 ? CGAL::ON_POSITIVE_SIDE

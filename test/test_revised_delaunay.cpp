@@ -232,25 +232,59 @@ TEST(RevisedDelaunay, DeterministicAndReportsInNotices)
   EXPECT_TRUE(found);
 }
 
+template <class Policies>
+void expect_valid_with(const Surface_mesh_3& s, bool jitter, const char* name)
+{
+  SCOPED_TRACE(name);
+  Revised_delaunay_options o;
+  o.jitter = jitter;
+  o.eliminate_slivers = false;
+  const auto r = revised_delaunay_mesh_3<CGAL::Default, Policies>(s, o);
+  EXPECT_EQ(r.status, Mesh_status::success) << r.failure;
+  const auto val = check_validity(r.mesh);
+  EXPECT_EQ(val.inverted_cells + val.flat_cells + val.non_conforming_facets, 0u);
+  EXPECT_TRUE(val.boundary_is_closed_manifold());
+}
+
 TEST(RevisedDelaunay, EveryPolicyInstantiationGivesAValidMesh)
 {
   const Surface_mesh_3& s = surface("sphere");
-  for(Predicates p : {Predicates::exact, Predicates::inexact})
-    for(Location l : {Location::walk, Location::grid})
-      for(Visibility v : {Visibility::automatic, Visibility::on})
-      {
-        SCOPED_TRACE(std::string(to_string(p)) + "/" + to_string(l) + "/" + to_string(v));
-        Revised_delaunay_options o;
-        o.predicates = p;
-        o.location = l;
-        o.visibility = v;
-        o.jitter = p == Predicates::inexact;
-        o.eliminate_slivers = false;
-        const auto r = revised_delaunay_mesh_3(s, o);
-        const auto val = check_validity(r.mesh);
-        EXPECT_EQ(val.inverted_cells + val.flat_cells + val.non_conforming_facets, 0u);
-        EXPECT_TRUE(val.boundary_is_closed_manifold());
-      }
+  expect_valid_with<Core_policies<>>(s, false, "default");
+  expect_valid_with<Core_policies<Exact_predicates, Walk_location, Visibility_check>>(s, false, "exact/walk/on");
+  expect_valid_with<Core_policies<Exact_predicates, Grid_location>>(s, false, "exact/grid/auto");
+  expect_valid_with<Core_policies<Exact_predicates, Grid_location, Visibility_check>>(s, false, "exact/grid/on");
+  expect_valid_with<Core_policies<Inexact_predicates>>(s, true, "inexact/walk/auto");
+  expect_valid_with<Core_policies<Inexact_predicates, Walk_location, Visibility_check>>(s, true, "inexact/walk/on");
+  expect_valid_with<Core_policies<Inexact_predicates, Grid_location>>(s, true, "inexact/grid/auto");
+  expect_valid_with<Core_policies<Inexact_predicates, Grid_location, Visibility_check>>(s, true, "inexact/grid/on");
+}
+
+// The disarrangement is a policy: No_disarrangement ignores the jitter
+// option (the mesh is the unjittered one, bit for bit); the default,
+// Uniform_disarrangement, moves the interior points when it is set.
+TEST(RevisedDelaunay, DisarrangementPolicies)
+{
+  const Surface_mesh_3& s = surface("sphere");
+  Revised_delaunay_options jittered;
+  jittered.jitter = true;
+  jittered.eliminate_slivers = false;
+  Revised_delaunay_options still = jittered;
+  still.jitter = false;
+  using None = Core_policies<CGAL::Default, CGAL::Default, CGAL::Default, No_disarrangement>;
+  const auto none = revised_delaunay_mesh_3<CGAL::Default, None>(s, jittered);
+  const auto plain = revised_delaunay_mesh_3(s, still);
+  const auto moved = revised_delaunay_mesh_3(s, jittered);
+  EXPECT_TRUE(none.mesh.points == plain.mesh.points);
+  EXPECT_TRUE(none.mesh.cells == plain.mesh.cells);
+  EXPECT_FALSE(moved.mesh.points == plain.mesh.points);
+  for(const auto* r : {&none, &moved})
+  {
+    EXPECT_EQ(r->status, Mesh_status::success) << r->failure;
+    EXPECT_TRUE(r->missing_facets.empty());
+    const auto val = check_validity(r->mesh);
+    EXPECT_EQ(val.inverted_cells + val.flat_cells + val.non_conforming_facets, 0u);
+    EXPECT_TRUE(val.boundary_is_closed_manifold());
+  }
 }
 
 TEST(RevisedDelaunay, RejectsBadOptions)

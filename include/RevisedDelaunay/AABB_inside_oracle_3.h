@@ -2,10 +2,11 @@
 #ifndef REVISED_DELAUNAY_AABB_INSIDE_ORACLE_3_H
 #define REVISED_DELAUNAY_AABB_INSIDE_ORACLE_3_H
 
+#include <RevisedDelaunay/internal/traits_of.h>
+
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -37,7 +38,7 @@ namespace RevisedDelaunay {
  *
  * \pre `tmesh` is a closed triangle mesh and outlives the oracle.
  */
-template <class TriangleMesh, class GT = CGAL::Exact_predicates_inexact_constructions_kernel>
+template <class TriangleMesh, class GT = internal::Kernel_of_mesh<TriangleMesh>>
 class AABB_inside_oracle_3
 {
 public:

@@ -5,6 +5,8 @@
 #include <RevisedDelaunay/Mesher_visitor.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 
+#include <RevisedDelaunay/internal/traits_of.h>
+
 #include <string>
 #include <utility>
 #include <vector>

@@ -87,6 +87,7 @@ struct Delaunay_statistics
   std::size_t walks = 0;
   std::size_t walk_steps = 0;
   std::size_t walk_fallbacks = 0; ///< walks that gave up and scanned all tets
+  std::size_t location_tests = 0; ///< cells a location policy tested directly (the grid's buckets)
   std::size_t flat_or_inverted_created = 0; ///< new tets not positive (exact check)
   Predicate_counters predicates;
   double time_disarrange = 0, time_sort = 0, time_insert = 0, time_reinsert = 0;
@@ -145,6 +146,7 @@ public:
   using Cavity_policy = typename CGAL::Default::Get<
       CavityPolicy,
       std::conditional_t<Predicate_policy::is_exact, No_visibility_check, Visibility_check>>::type;
+  using Location_locator = typename Location_policy::template Locator<Delaunay_3>;
 
   static constexpr Index number_of_corners = 8;
 
@@ -155,16 +157,16 @@ public:
    * \throws Input_error if `domain` is empty or not finite.
    */
   explicit Delaunay_3(const CGAL::Bbox_3& domain, double margin = 1e-3,
-                      const Predicate_policy& predicates = Predicate_policy())
-    : m_pred(predicates)
+                      const Predicate_policy& predicates = Predicate_policy(), const GT& traits = GT())
+    : m_traits(traits), m_pred(predicates)
   {
     init(domain, margin);
   }
 
   /// Same, with the bounding box of `points` as domain.
   explicit Delaunay_3(const std::vector<Point_3>& points, double margin = 1e-3,
-                      const Predicate_policy& predicates = Predicate_policy())
-    : m_pred(predicates)
+                      const Predicate_policy& predicates = Predicate_policy(), const GT& traits = GT())
+    : m_traits(traits), m_pred(predicates)
   {
     init(bbox_of(points), margin);
   }
@@ -247,8 +249,7 @@ public:
 
     timer.reset();
     reserve(m_points.size() + order.size());
-    if(Location_policy::uses_grid)
-      resize_grid(m_points.size() + order.size());
+    m_locator.expect(*this, m_points.size() + order.size());
     for(const Point_and_index& pi : order)
     {
       const std::size_t i = pi.second;
@@ -345,13 +346,15 @@ public:
                         m_cube_min[1] + m_cube_size, m_cube_min[2] + m_cube_size);
   }
   const Predicate_policy& predicates() const { return m_pred; }
+  /// The traits object every predicate goes through.
+  const GT& geom_traits() const { return m_traits; }
 
   /// Bytes held by the core's arrays (capacities), scratch buffers included.
   std::size_t memory_bytes() const
   {
     return m_tets.memory_bytes() + m_points.capacity() * sizeof(Point_3) +
            m_input.capacity() * sizeof(Index) + m_vstamp.capacity() * sizeof(std::uint32_t) +
-           m_grid.capacity() * sizeof(Index) + m_hash.capacity() * sizeof(Hash_entry) +
+           m_locator.memory_bytes() + m_hash.capacity() * sizeof(Hash_entry) +
            (m_stack.capacity() + m_cavity.capacity() + m_new_v.capacity() + m_new_n.capacity() +
             m_outer_j.capacity() + m_id_of.capacity()) * sizeof(Index) +
            m_boundary.capacity() * sizeof(Facet);
@@ -489,6 +492,7 @@ private:
             if(a != b && facet_key(a, i) == facet_key(b, j))
               m_tets.nbr(a, i) = b;
     m_hint = 0;
+    m_locator.reset(*this);
   }
 
   // Policies with a static filter get the coordinate extent; others nothing.
@@ -521,58 +525,7 @@ private:
   std::vector<Point_3> disarrange(const std::vector<Point_3>& points, const std::vector<bool>* movable,
                                   const Disarrangement_options& jitter) const
   {
-    const CGAL::Bbox_3 b = bbox_of(points);
-    const double diag = std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
-                                  CGAL::square(b.zmax() - b.zmin()));
-    const double a = jitter.magnitude * diag;
-    internal::Portable_random rng(jitter.seed);
-    std::vector<Point_3> out;
-    out.reserve(points.size());
-    for(std::size_t i = 0; i < points.size(); ++i)
-    {
-      const Point_3& p = points[i];
-      if(movable != nullptr && !(*movable)[i])
-      {
-        out.push_back(p);
-        continue;
-      }
-      // Three draws per movable point, in input order: deterministic.
-      const double dx = a * rng.uniform_symmetric();
-      const double dy = a * rng.uniform_symmetric();
-      const double dz = a * rng.uniform_symmetric();
-      out.emplace_back(CGAL::to_double(p.x()) + dx, CGAL::to_double(p.y()) + dy,
-                       CGAL::to_double(p.z()) + dz);
-    }
-    return out;
-  }
-
-  // --- background grid (§3.7) ---------------------------------------------------
-
-  void resize_grid(std::size_t vertices)
-  {
-    const int res = static_cast<int>(
-        std::min(256.0, std::max(1.0, std::ceil(std::cbrt(static_cast<double>(vertices) / 2.0)))));
-    if(res <= m_grid_res)
-      return;
-    m_grid_res = res;
-    m_grid.assign(static_cast<std::size_t>(res) * res * res, no_index);
-    // Seed the buckets with the existing tets, at their first vertex's cell.
-    for(Index c = 0; c < m_tets.capacity(); ++c)
-      if(m_tets.is_alive(c))
-        m_grid[bucket(m_points[vertex(c, 0)])] = c;
-  }
-
-  std::size_t bucket(const Point_3& p) const
-  {
-    const double c[3] = {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
-    std::size_t k[3];
-    for(int a = 0; a < 3; ++a)
-    {
-      const double f = (c[a] - m_cube_min[a]) / m_cube_size * m_grid_res;
-      const int i = static_cast<int>(f);
-      k[a] = static_cast<std::size_t>(std::min(std::max(i, 0), m_grid_res - 1));
-    }
-    return (k[2] * m_grid_res + k[1]) * m_grid_res + k[0];
+    return Uniform_disarrangement(jitter.magnitude, jitter.seed)(points, movable);
   }
 
   // --- location --------------------------------------------------------------
@@ -593,7 +546,7 @@ private:
   {
     const Point_3* q[4] = {&pt(c, 0), &pt(c, 1), &pt(c, 2), &pt(c, 3)};
     q[i] = &p;
-    return m_pred.orientation(*q[0], *q[1], *q[2], *q[3], m_stats.predicates);
+    return m_pred.orientation(m_traits, *q[0], *q[1], *q[2], *q[3], m_stats.predicates);
   }
 
   // The paper's containment test (§3.7): the four tets joining P to the faces
@@ -624,18 +577,96 @@ private:
 
   Index locate(const Point_3& p)
   {
-    Index start = m_tets.is_alive(m_hint) ? m_hint : no_index;
-    if(Location_policy::uses_grid && m_grid_res > 0)
+    ++m_stats.walks;
+    return m_locator.locate(*this, p);
+  }
+
+public:
+  // --- the tools of a location policy (Delaunay_policies.h) -------------------
+
+  /// The last cell created: where a walk starts by default.
+  Index hint() const { return m_hint; }
+  double cube_min(int axis) const { return m_cube_min[axis]; }
+  double cube_size() const { return m_cube_size; }
+  const Location_locator& locator() const { return m_locator; }
+
+  /*!
+   * What a cavity policy sees of the core being inserted (Delaunay_policies.h,
+   * `Visibility_check`): the boundary faces of the cavity, whether the point
+   * strictly sees one from inside, and removing the cell behind a face.
+   */
+  class Cavity_view
+  {
+  public:
+    Cavity_view(Delaunay_3& core, std::uint32_t in, std::uint32_t out) : m_core(core), m_in(in), m_out(out) {}
+    std::size_t number_of_faces() const { return m_core.m_boundary.size(); }
+    /// Whether the cell of boundary face `k` is still in the cavity.
+    bool holds(std::size_t k) const { return m_core.m_tets.stamp[m_core.m_boundary[k].cell] == m_in; }
+    /// Whether `p` is strictly on the inner side of boundary face `k`.
+    bool sees(std::size_t k, const Point_3& p)
     {
-      const Index g = m_grid[bucket(p)];
-      if(m_tets.is_alive(g))
-        start = g;
+      const Facet& f = m_core.m_boundary[k];
+      return m_core.orientation_with(f.cell, f.index, p) == CGAL::POSITIVE;
     }
+    /// Takes the cell of boundary face `k` out of the cavity (counted as a repair).
+    void remove(std::size_t k)
+    {
+      m_core.m_tets.stamp[m_core.m_boundary[k].cell] = m_out;
+      ++m_core.m_stats.visibility_repairs;
+    }
+    /// After removals: the cavity without the removed cells and its new
+    /// boundary; false if nothing is left.
+    bool update(bool first_repair)
+    {
+      auto& cavity = m_core.m_cavity;
+      const std::uint32_t in = m_in;
+      cavity.erase(std::remove_if(cavity.begin(), cavity.end(), [&](Index c) { return m_core.m_tets.stamp[c] != in; }),
+                   cavity.end());
+      m_core.m_stats.repaired_cavities += first_repair;
+      if(cavity.empty())
+        return false;
+      m_core.collect_boundary();
+      return true;
+    }
+
+  private:
+    Delaunay_3& m_core;
+    std::uint32_t m_in, m_out;
+  };
+
+  /*!
+   * Whether living cell `c` holds `p`: the exact test (no face sees `p` on
+   * its outer side) with exact predicates, the paper's volume-sum test
+   * otherwise. Counted as a location test.
+   */
+  bool cell_contains(Index c, const Point_3& p)
+  {
+    ++m_stats.location_tests;
+    if(!m_tets.is_alive(c))
+      return false;
+    if(Predicate_policy::is_exact)
+    {
+      for(int i = 0; i < 4; ++i)
+        if(orientation_with(c, i, p) == CGAL::NEGATIVE)
+          return false;
+      return true;
+    }
+    int exit;
+    return volume_excess(c, p, exit) <= containment_tolerance;
+  }
+
+  /*!
+   * The cell holding `p`, by a walk from `start` (any living cell if it is
+   * not one); a walk that does not end tests every cell (`scan`).
+   */
+  Index walk(Index start, const Point_3& p)
+  {
+    if(!m_tets.is_alive(start))
+      start = no_index;
     if(start == no_index)
       for(Index c = 0; c < m_tets.capacity() && start == no_index; ++c)
         if(m_tets.is_alive(c))
           start = c;
-    ++m_stats.walks;
     // The cap is 256 + 32 * cbrt(tets); the cube root is only computed for the
     // rare walks that get that far (it showed in profiles).
     std::size_t max_steps = 256;
@@ -677,6 +708,7 @@ private:
     return scan(p);
   }
 
+private:
   // Fallback of a walk that did not end: test every tet.
   Index scan(const Point_3& p)
   {
@@ -728,7 +760,7 @@ private:
 
   bool in_conflict(Index c, const Point_3& p)
   {
-    return m_pred.side_of_oriented_sphere(pt(c, 0), pt(c, 1), pt(c, 2), pt(c, 3), p,
+    return m_pred.side_of_oriented_sphere(m_traits, pt(c, 0), pt(c, 1), pt(c, 2), pt(c, 3), p,
                                           m_stats.predicates) == CGAL::ON_POSITIVE_SIDE;
   }
 
@@ -826,38 +858,11 @@ private:
       }
     }
 
-    // The paper's visibility check: drop core tets behind faces P does not
-    // strictly see, until the core is star-shaped from P.
-    if(Cavity_policy::enabled)
+    // The cavity policy's check (the paper's visibility check, §3.7).
+    if(!Cavity_policy::check(Cavity_view(*this, in, out), p))
     {
-      bool repaired = false;
-      for(;;)
-      {
-        std::size_t removed = 0;
-        for(const Facet& f : m_boundary)
-          if(m_tets.stamp[f.cell] == in && orientation_with(f.cell, f.index, p) != CGAL::POSITIVE)
-          {
-            m_tets.stamp[f.cell] = out;
-            ++removed;
-          }
-        if(removed == 0)
-          break;
-        repaired = true;
-        m_stats.visibility_repairs += removed;
-        m_cavity.erase(std::remove_if(m_cavity.begin(), m_cavity.end(),
-                                      [&](Index c) { return m_tets.stamp[c] != in; }),
-                       m_cavity.end());
-        if(m_cavity.empty())
-          break;
-        collect_boundary();
-      }
-      if(repaired)
-        ++m_stats.repaired_cavities;
-      if(m_cavity.empty())
-      {
-        ++m_stats.empty_cavities;
-        return Insert_status::empty_cavity;
-      }
+      ++m_stats.empty_cavities;
+      return Insert_status::empty_cavity;
     }
 
     if(!build_star(v))
@@ -886,7 +891,7 @@ private:
         }
     }
 
-    commit_star(p);
+    commit_star();
     ++m_stats.cavities;
     m_stats.cavity_cells += m_cavity.size();
     m_stats.max_cavity_cells = std::max(m_stats.max_cavity_cells, m_cavity.size());
@@ -988,9 +993,10 @@ private:
   }
 
   // Phase 2: write the new tets, reusing the core's slots first.
-  void commit_star(const Point_3& p)
+  void commit_star()
   {
     const std::size_t nf = m_boundary.size();
+    m_locator.cells_removed(*this, m_cavity.data(), m_cavity.size());
     m_id_of.resize(nf);
     for(std::size_t k = 0; k < nf; ++k)
       m_id_of[k] = k < m_cavity.size() ? m_cavity[k] : m_tets.create();
@@ -1011,17 +1017,17 @@ private:
         m_tets.nbr(nb, static_cast<int>(m_outer_j[k])) = t;
     }
     m_hint = m_id_of[0];
-    if(Location_policy::uses_grid && m_grid_res > 0)
-      m_grid[bucket(p)] = m_hint;
+    m_locator.cells_created(*this, m_id_of.data(), nf);
     if(!Predicate_policy::is_exact)
       for(std::size_t k = 0; k < nf; ++k)
       {
         const Index t = m_id_of[k];
-        if(CGAL::orientation(pt(t, 0), pt(t, 1), pt(t, 2), pt(t, 3)) != CGAL::POSITIVE)
+        if(m_traits.orientation_3_object()(pt(t, 0), pt(t, 1), pt(t, 2), pt(t, 3)) != CGAL::POSITIVE)
           ++m_stats.flat_or_inverted_created;
       }
   }
 
+  GT m_traits;
   Predicate_policy m_pred;
   std::vector<Point_3> m_points;
   std::vector<Index> m_input;
@@ -1035,8 +1041,7 @@ private:
   std::uint32_t m_rng = 2463534242u;
   bool m_spatial_sort = true;
   bool m_reinsert_lost = true;
-  int m_grid_res = 0;
-  std::vector<Index> m_grid;
+  Location_locator m_locator;
   Delaunay_statistics m_stats;
   // scratch, kept between insertions to avoid reallocations
   std::vector<Index> m_stack, m_cavity, m_new_v, m_new_n, m_outer_j, m_id_of;

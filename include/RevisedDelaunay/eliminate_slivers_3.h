@@ -440,7 +440,8 @@ private:
       p[k] = qm::to_vec3(mesh.points[t[k]]);
     std::vector<qm::Vec3> candidates;
     {
-      const Point_3 cc = CGAL::circumcenter(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+      const Point_3 cc =
+          GT().construct_circumcenter_3_object()(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
       candidates.push_back(qm::to_vec3(cc));
     }
     // The centroid and the edge midpoints (a boundary edge's midpoint fails
@@ -548,7 +549,7 @@ private:
     const auto& t = mesh.cells[c];
     double size = 0;
     for(const auto& e : tet_edge_vertices)
-      size += std::sqrt(CGAL::squared_distance(mesh.points[t[e[0]]], mesh.points[t[e[1]]])) / 6;
+      size += std::sqrt(CGAL::to_double(GT().compute_squared_distance_3_object()(mesh.points[t[e[0]]], mesh.points[t[e[1]]]))) / 6;
     std::vector<Index> cavity;
     std::vector<std::array<Point_3, 3>> cone;
     int tried = 0;
@@ -638,7 +639,7 @@ private:
       {
         std::array<typename GT::Point_3, 4> pts{P(t[0]), P(t[1]), P(t[2]), P(t[3])};
         pts[i] = s;
-        if(CGAL::orientation(pts[0], pts[1], pts[2], pts[3]) == CGAL::NEGATIVE)
+        if(GT().orientation_3_object()(pts[0], pts[1], pts[2], pts[3]) == CGAL::NEGATIVE)
           exit = i;
       }
       if(exit < 0)
@@ -662,7 +663,7 @@ private:
         if(n == no_index || !ws.first_visit(n))
           continue;
         const auto& t = mesh.cells[n];
-        if(CGAL::side_of_bounded_sphere(P(t[0]), P(t[1]), P(t[2]), P(t[3]), s) == CGAL::ON_BOUNDED_SIDE)
+        if(GT().side_of_bounded_sphere_3_object()(P(t[0]), P(t[1]), P(t[2]), P(t[3]), s) == CGAL::ON_BOUNDED_SIDE)
           cavity.push_back(n);
       }
     }
@@ -680,8 +681,8 @@ private:
           if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
             continue;
           const auto& u = mesh.cells[o];
-          if(CGAL::orientation(P(u[outward_facet[i][1]]), P(u[outward_facet[i][0]]), P(u[outward_facet[i][2]]), s) ==
-             CGAL::POSITIVE)
+          if(GT().orientation_3_object()(P(u[outward_facet[i][1]]), P(u[outward_facet[i][0]]),
+                                         P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE)
             continue;
           if(n == no_index || cavity.size() >= 64)
             return false;
@@ -704,7 +705,7 @@ private:
           continue;
         const auto& u = mesh.cells[o];
         const Index a = u[outward_facet[i][1]], b = u[outward_facet[i][0]], d = u[outward_facet[i][2]];
-        if(CGAL::orientation(P(a), P(b), P(d), s) != CGAL::POSITIVE)
+        if(GT().orientation_3_object()(P(a), P(b), P(d), s) != CGAL::POSITIVE)
           return false;
         on_faces.insert(on_faces.end(), {a, b, d});
         worst_new = std::min(worst_new, tet_quality(P(a), P(b), P(d), s).min_dihedral);

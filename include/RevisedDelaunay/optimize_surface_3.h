@@ -123,10 +123,11 @@ struct Surface_optimization_report
  * the granularity (the cube edge of Space-Disassembling).
  * \throws Input_error for a granularity out of range or an empty surface.
  */
-inline double granularity_spacing(const Surface_mesh_3& surface, int granularity)
+template <class TriangleMesh>
+double granularity_spacing(const TriangleMesh& surface, int granularity)
 {
   internal::check_granularity(granularity);
-  if(surface.number_of_vertices() == 0)
+  if(num_vertices(surface) == 0)
     throw Input_error(Input_error_kind::empty_input, "the surface has no vertex");
   return internal::Cube_grid(CGAL::Polygon_mesh_processing::bbox(surface), granularity).h;
 }

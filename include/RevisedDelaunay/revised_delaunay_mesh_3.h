@@ -43,20 +43,6 @@
 
 namespace RevisedDelaunay {
 
-/// Arithmetic of the Delaunay core (`Exact_predicates` / `Inexact_predicates`).
-enum class Predicates { exact, inexact };
-/// Point location of the Delaunay core (`Walk_location` / `Grid_location`).
-enum class Location { walk, grid };
-/// The paper's visibility check: the core's default for the predicates, or forced.
-enum class Visibility { automatic, on, off };
-
-inline const char* to_string(Predicates p) { return p == Predicates::exact ? "exact" : "inexact"; }
-inline const char* to_string(Location l) { return l == Location::walk ? "walk" : "grid"; }
-inline const char* to_string(Visibility v)
-{
-  return v == Visibility::automatic ? "auto" : (v == Visibility::on ? "on" : "off");
-}
-
 /*!
  * \brief Settings of `revised_delaunay_mesh_3()`. Defaults and their
  * measured reasons are in doc/revised_delaunay.md.
@@ -82,9 +68,6 @@ struct Revised_delaunay_options
   /// Jitter amplitude, relative to the diagonal of the points' box (the paper's 1e-4).
   double jitter_magnitude = 1e-4;
   unsigned seed = 0;
-  Predicates predicates = Predicates::exact;
-  Location location = Location::walk;
-  Visibility visibility = Visibility::automatic;
   /// Beyond §3.4: layers of interior points under the surface, their spacing
   /// growing from the surface's edge length to h / 2
   /// (internal/revised/graded_layers.h).
@@ -182,39 +165,6 @@ struct Revised_delaunay_report
 
 namespace internal {
 
-/// A type carried as a value, to hand a Delaunay_3 instantiation to a generic lambda.
-template <class T>
-struct Type_tag
-{
-  using type = T;
-};
-
-/*!
- * The one place where the run-time choice of predicates, location and
- * visibility becomes a `Delaunay_3` instantiation: calls `f(Type_tag<D>())`.
- */
-template <class GT, class F>
-decltype(auto) dispatch_delaunay(Predicates p, Location l, Visibility v, F&& f)
-{
-  auto with_visibility = [&](auto pred, auto loc) -> decltype(auto) {
-    using P = typename decltype(pred)::type;
-    using L = typename decltype(loc)::type;
-    if(v == Visibility::on)
-      return f(Type_tag<Delaunay_3<GT, P, L, Visibility_check>>());
-    if(v == Visibility::off)
-      return f(Type_tag<Delaunay_3<GT, P, L, No_visibility_check>>());
-    return f(Type_tag<Delaunay_3<GT, P, L>>());
-  };
-  auto with_location = [&](auto pred) -> decltype(auto) {
-    if(l == Location::grid)
-      return with_visibility(pred, Type_tag<Grid_location>());
-    return with_visibility(pred, Type_tag<Walk_location>());
-  };
-  if(p == Predicates::inexact)
-    return with_location(Type_tag<Inexact_predicates>());
-  return with_location(Type_tag<Exact_predicates>());
-}
-
 /// Min dihedral (degrees) and counts of tets under 5 and 10 degrees.
 template <class GT>
 void dihedral_summary(const Tetrahedral_mesh_3<GT>& m, double& min_deg, std::size_t& below5, std::size_t& below10)
@@ -231,16 +181,20 @@ void dihedral_summary(const Tetrahedral_mesh_3<GT>& m, double& min_deg, std::siz
   }
 }
 
-template <class Visitor>
+template <class GT, class Policies, class Visitor>
 class Revised_mesher_3
 {
-  using GT = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Point_3 = GT::Point_3;
+  using Core = Delaunay_3<GT, typename Policies::Predicates, typename Policies::Location, typename Policies::Cavity>;
+  using Disarrangement =
+      typename CGAL::Default::Get<typename Policies::Disarrangement, Uniform_disarrangement>::type;
+
+  using Point_3 = typename GT::Point_3;
+  using Surface = CGAL::Surface_mesh<Point_3>;
   using Mesh = Tetrahedral_mesh_3<GT>;
-  using Oracle = AABB_inside_oracle_3<Surface_mesh_3, GT>;
+  using Oracle = AABB_inside_oracle_3<Surface, GT>;
 
 public:
-  Revised_mesher_3(const Surface_mesh_3& input, const Revised_delaunay_options& options, Visitor& visitor)
+  Revised_mesher_3(const Surface& input, const Revised_delaunay_options& options, Visitor& visitor)
     : m_input(input), m_options(options), m_visitor(visitor)
   {
     check_granularity(options.granularity);
@@ -315,7 +269,7 @@ private:
     so.remesh_ratio = m_options.remesh_ratio;
     so.remesh_iterations = m_options.remesh_iterations;
     Surface_optimization_report sr;
-    m_surface = optimize_surface_3(m_input, so, &sr);
+    m_surface = optimized_surface(so, sr);
     for(const std::string& n : sr.notices)
       result.notices.push_back("surface: " + n);
     m_report.surface_applied = sr.applied;
@@ -335,6 +289,32 @@ private:
     }
     m_oracle.reset(new Oracle(m_surface));
     return true;
+  }
+
+  // The surface optimization is CGAL's remeshing and our butterfly on
+  // `Surface_mesh_3` (EPICK); with other traits the surface is kept as
+  // given (`none`) or converted there and back for the other modes.
+  Surface optimized_surface(const Surface_optimization_options& so, Surface_optimization_report& sr) const
+  {
+    if constexpr(std::is_same<Surface, Surface_mesh_3>::value)
+      return optimize_surface_3(m_input, so, &sr);
+    else
+    {
+      if(so.mode == Surface_mode::none)
+      {
+        sr = Surface_optimization_report();
+        sr.output_vertices = sr.input_vertices = m_input.number_of_vertices();
+        sr.output_faces = sr.input_faces = m_input.number_of_faces();
+        return m_input;
+      }
+      Surface_mesh_3 epick;
+      CGAL::copy_face_graph(m_input, epick);
+      const Surface_mesh_3 optimized = optimize_surface_3(epick, so, &sr);
+      Surface out;
+      CGAL::copy_face_graph(optimized, out);
+      sr.notices.push_back("the surface optimization ran in EPICK (converted there and back)");
+      return out;
+    }
   }
 
   // §3.4 - §3.6
@@ -368,12 +348,11 @@ private:
     D dt(box);
     dt.set_reinsert_lost(false);
     const Insert_report rs = dt.insert(m_surface_points);
-    const std::vector<Point_3>& interior = m_interior;
-    Disarrangement_options jitter;
-    jitter.magnitude = m_options.jitter ? m_options.jitter_magnitude : 0.0;
-    jitter.seed = m_options.seed;
+    // §3.5: the interior points only; the surface points never move.
+    const Disarrangement disarrange(m_options.jitter ? m_options.jitter_magnitude : 0.0, m_options.seed);
+    const std::vector<Point_3> interior = disarrange(m_interior, nullptr);
     const Index first_interior = static_cast<Index>(dt.number_of_vertices());
-    const Insert_report ri = dt.insert(interior, nullptr, jitter);
+    const Insert_report ri = dt.insert(interior);
     m_report.lost_vertices = dt.statistics().vertices_lost;
     m_report.lost_reinserted = dt.reinsert_lost_vertices();
     m_report.interior_points_offered = interior.size();
@@ -439,10 +418,7 @@ private:
 
   bool insert()
   {
-    dispatch_delaunay<GT>(m_options.predicates, m_options.location, m_options.visibility, [&](auto tag) {
-      using D = typename decltype(tag)::type;
-      build<D>();
-    });
+    build<Core>();
     state_facets();
     return !m_visitor.should_stop();
   }
@@ -642,12 +618,12 @@ private:
     return true;
   }
 
-  const Surface_mesh_3& m_input;
+  const Surface& m_input;
   Revised_delaunay_options m_options;
   Visitor& m_visitor;
   Revised_delaunay_report m_report;
   double m_h = 0;
-  Surface_mesh_3 m_surface;
+  Surface m_surface;
   std::vector<Point_3> m_surface_points;
   std::vector<std::array<Index, 3>> m_facets; // surface vertex indices, outward
   std::unique_ptr<Oracle> m_oracle;
@@ -669,33 +645,49 @@ private:
  * (paper §3), a closed, outward-oriented triangle mesh (check it first with
  * `prepare_surface()`).
  *
+ * \tparam GT the geometric traits, a model of `RevisedDelaunayTraits_3`
+ *         (doc/concepts.md); by default the kernel of the surface's points
+ *         (`CGAL::Default`). Every geometric decision goes through its
+ *         functors, and the result holds its points.
+ * \tparam Policies `Core_policies<PredicatePolicy, LocationPolicy,
+ *         CavityPolicy, DisarrangementPolicy>`: how the Delaunay core of
+ *         §3.7 evaluates its predicates, locates points and checks its
+ *         cavities, and how §3.5 moves the interior points (with the
+ *         amplitude `options.jitter_magnitude` when `options.jitter`).
+ * \tparam TriangleMesh a `FaceListGraph` whose points are `GT::Point_3`;
+ *         any other mesh is copied into a `CGAL::Surface_mesh` first.
+ *
  * The mesh's boundary facets carry the index of the (optimized) surface
  * facet they are in `input_facet`, its vertices the surface vertex they are
  * in `input_vertex`. The step-by-step report is in `report` (if not null) and,
  * as lines, in the result's notices.
  * \throws Input_error for options out of range.
  */
-template <class TriangleMesh, class Visitor>
-Mesh_result_3<> revised_delaunay_mesh_3(const TriangleMesh& surface, const Revised_delaunay_options& options,
-                                        Visitor& visitor, Revised_delaunay_report* report = nullptr)
+template <class GT = CGAL::Default, class Policies = Core_policies<>, class TriangleMesh, class Visitor>
+Mesh_result_3<internal::Traits_of_mesh<GT, TriangleMesh>>
+revised_delaunay_mesh_3(const TriangleMesh& surface, const Revised_delaunay_options& options, Visitor& visitor,
+                        Revised_delaunay_report* report = nullptr)
 {
+  using Traits = internal::Traits_of_mesh<GT, TriangleMesh>;
+  using Surface = CGAL::Surface_mesh<typename Traits::Point_3>;
   Revised_delaunay_report local;
-  if constexpr(std::is_same<TriangleMesh, Surface_mesh_3>::value)
-    return internal::Revised_mesher_3<Visitor>(surface, options, visitor).run(report ? *report : local);
+  if constexpr(std::is_same<TriangleMesh, Surface>::value)
+    return internal::Revised_mesher_3<Traits, Policies, Visitor>(surface, options, visitor).run(report ? *report : local);
   else
   {
-    Surface_mesh_3 copy;
+    Surface copy;
     CGAL::copy_face_graph(surface, copy);
-    return internal::Revised_mesher_3<Visitor>(copy, options, visitor).run(report ? *report : local);
+    return internal::Revised_mesher_3<Traits, Policies, Visitor>(copy, options, visitor).run(report ? *report : local);
   }
 }
 
-template <class TriangleMesh>
-Mesh_result_3<> revised_delaunay_mesh_3(const TriangleMesh& surface, const Revised_delaunay_options& options = {},
-                                        Revised_delaunay_report* report = nullptr)
+template <class GT = CGAL::Default, class Policies = Core_policies<>, class TriangleMesh>
+Mesh_result_3<internal::Traits_of_mesh<GT, TriangleMesh>>
+revised_delaunay_mesh_3(const TriangleMesh& surface, const Revised_delaunay_options& options = {},
+                        Revised_delaunay_report* report = nullptr)
 {
   Default_mesher_visitor visitor;
-  return revised_delaunay_mesh_3(surface, options, visitor, report);
+  return revised_delaunay_mesh_3<GT, Policies>(surface, options, visitor, report);
 }
 
 } // namespace RevisedDelaunay

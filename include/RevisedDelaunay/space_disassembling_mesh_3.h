@@ -4,6 +4,7 @@
 #define REVISED_DELAUNAY_SPACE_DISASSEMBLING_MESH_3_H
 
 #include <RevisedDelaunay/AABB_inside_oracle_3.h>
+#include <RevisedDelaunay/Implicit_inside_oracle_3.h>
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/Mesh_result_3.h>
 #include <RevisedDelaunay/Mesher_visitor.h>
@@ -22,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <string>
 #include <vector>
@@ -206,8 +208,13 @@ private:
         // Corners agree, yet the surface may still pass through the cube.
         const std::array<double, 3> lo = m_grid.node_point(m_grid.cube_corner(q, 0));
         const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], lo[0] + m_grid.h, lo[1] + m_grid.h, lo[2] + m_grid.h);
-        if(!m_oracle.intersects(box))
-          k = (inside == 8) ? inside_cube : outside_cube;
+        if constexpr(Oracle_has_surface<InsideOracle>::value)
+        {
+          if(!m_oracle.intersects(box))
+            k = (inside == 8) ? inside_cube : outside_cube;
+        }
+        else
+          k = (inside == 8) ? inside_cube : outside_cube; // a functor-only oracle: the corners decide
       }
       m_cube_class[q] = k;
       if(q % 4096 == 0)
@@ -429,14 +436,24 @@ private:
       return true;
     build_incidence();
     bool cancelled = false;
-    embedded_phase(result, "snap", [&] { cancelled = !snap_passes(result); });
-    if(cancelled)
-      return false;
-    embedded_phase(result, "relaxation", [&] { relax(result); });
-    embedded_phase(result, "feature pull", [&] { attract_to_features(result); });
-    if(m_options.preserve_volume)
-      embedded_phase(result, "volume fit", [&] { fit_volume(result); });
-    return true;
+    if constexpr(!Oracle_has_surface<InsideOracle>::value)
+    {
+      embedded_phase(result, "snap", [&] { cancelled = !snap_by_bisection(result); });
+      result.notices.push_back("the oracle has no surface (a functor): relaxation, feature pull and volume fit "
+                               "skipped");
+      return !cancelled;
+    }
+    else
+    {
+      embedded_phase(result, "snap", [&] { cancelled = !snap_passes(result); });
+      if(cancelled)
+        return false;
+      embedded_phase(result, "relaxation", [&] { relax(result); });
+      embedded_phase(result, "feature pull", [&] { attract_to_features(result); });
+      if(m_options.preserve_volume)
+        embedded_phase(result, "volume fit", [&] { fit_volume(result); });
+      return true;
+    }
   }
 
   /*!
@@ -541,6 +558,80 @@ private:
       ok = positive(m_mesh.cells[m_star[k]]);
     m_mesh.points[v] = p;
     return ok;
+  }
+
+  /*!
+   * The snap of a functor-only oracle: each boundary vertex moves toward the
+   * nearest point where a grid edge or face diagonal leaving its node
+   * changes side, found by bisection (`Implicit_inside_oracle_3::crossing`).
+   */
+  bool snap_by_bisection(Mesh_result_3<GT>& result)
+  {
+    const std::size_t nv = m_mesh.points.size();
+    std::vector<Point_3> target(nv);
+    std::vector<char> has_target(nv, 0);
+    std::size_t boundary_vertices = 0, found = 0;
+    for(Index v = 0; v < nv; ++v)
+    {
+      if(!m_on_boundary[v])
+        continue;
+      ++boundary_vertices;
+      const std::size_t node = m_vertex_node[v];
+      const CGAL::Bounded_side side = m_node_side[node];
+      if(side == CGAL::ON_BOUNDARY)
+        continue;
+      const std::array<int, 3> ijk = m_grid.node_coords(node);
+      double best = std::numeric_limits<double>::infinity();
+      for(int dx = -1; dx <= 1; ++dx)
+        for(int dy = -1; dy <= 1; ++dy)
+          for(int dz = -1; dz <= 1; ++dz)
+          {
+            const int steps = std::abs(dx) + std::abs(dy) + std::abs(dz);
+            if(steps == 0 || steps == 3)
+              continue; // the node itself; cube diagonals are no mesh edges
+            const int i = ijk[0] + dx, j = ijk[1] + dy, k = ijk[2] + dz;
+            if(i < 0 || j < 0 || k < 0 || i > m_grid.n[0] || j > m_grid.n[1] || k > m_grid.n[2])
+              continue;
+            const std::size_t other = m_grid.node(i, j, k);
+            if(m_node_side[other] == side || m_node_side[other] == CGAL::ON_BOUNDARY)
+              continue;
+            const Point_3 x = m_oracle.crossing(node_point(node), node_point(other));
+            const double d = CGAL::to_double(CGAL::squared_distance(x, m_mesh.points[v]));
+            if(d < best)
+            {
+              best = d;
+              target[v] = x;
+              has_target[v] = 1;
+            }
+          }
+      found += has_target[v];
+    }
+    std::size_t full = 0;
+    for(int pass = 0; pass < m_options.snap_passes; ++pass)
+    {
+      bool moved_any = false;
+      full = 0;
+      for(Index v = 0; v < nv; ++v)
+      {
+        if(!has_target[v])
+          continue;
+        if(m_mesh.points[v] == target[v])
+        {
+          ++full;
+          continue;
+        }
+        moved_any |= move_toward(v, target[v]) > 0;
+      }
+      if(m_visitor.should_stop())
+        return false;
+      m_visitor.on_progress("snap boundary", pass + 1, m_options.snap_passes);
+      if(!moved_any)
+        break;
+    }
+    result.notices.push_back("snapped " + std::to_string(full) + " of " + std::to_string(boundary_vertices) +
+                             " boundary vertices onto the surface by bisection (" + std::to_string(found) +
+                             " with a crossing next to them)");
+    return true;
   }
 
   bool snap_passes(Mesh_result_3<GT>& result)
@@ -781,37 +872,42 @@ private:
  * onto the surface without inverting a tet.
  * \throws Input_error for a granularity out of range or too coarse.
  */
-template <class GT = CGAL::Exact_predicates_inexact_constructions_kernel, class InsideOracle, class Visitor>
-Mesh_result_3<GT> space_disassembling_mesh_3_with_oracle(const InsideOracle& oracle,
+template <class GT = CGAL::Default, class InsideOracle, class Visitor>
+Mesh_result_3<internal::Traits_of_oracle<GT, InsideOracle>> space_disassembling_mesh_3_with_oracle(const InsideOracle& oracle,
                                                          const Space_disassembling_options& options,
                                                          Visitor& visitor)
 {
-  return internal::Space_disassembler_3<InsideOracle, GT, Visitor>(oracle, options, visitor).run();
+  return internal::Space_disassembler_3<InsideOracle, internal::Traits_of_oracle<GT, InsideOracle>, Visitor>(
+             oracle, options, visitor)
+      .run();
 }
 
 /*!
  * \brief Space-Disassembling mesh of the volume bounded by `surface`, a
  * closed triangle mesh (check it first with `prepare_surface()`).
+ * \tparam GT a model of `RevisedDelaunayTraits_3` (doc/concepts.md); by
+ *         default the kernel of the surface's points. The inside oracle is
+ *         `AABB_inside_oracle_3<TriangleMesh, GT>`.
  */
-template <class TriangleMesh, class Visitor>
-Mesh_result_3<> space_disassembling_mesh_3(const TriangleMesh& surface,
-                                           const Space_disassembling_options& options,
-                                           Visitor& visitor)
+template <class GT = CGAL::Default, class TriangleMesh, class Visitor>
+Mesh_result_3<internal::Traits_of_mesh<GT, TriangleMesh>>
+space_disassembling_mesh_3(const TriangleMesh& surface, const Space_disassembling_options& options, Visitor& visitor)
 {
+  using Traits = internal::Traits_of_mesh<GT, TriangleMesh>;
   internal::check_granularity(options.granularity);
-  const AABB_inside_oracle_3<TriangleMesh> oracle(surface);
-  Mesh_result_3<> result = space_disassembling_mesh_3_with_oracle(oracle, options, visitor);
+  const AABB_inside_oracle_3<TriangleMesh, Traits> oracle(surface);
+  Mesh_result_3<Traits> result = space_disassembling_mesh_3_with_oracle<Traits>(oracle, options, visitor);
   if(result.status == Mesh_status::success)
     internal::record_missing_surface(surface, result);
   return result;
 }
 
-template <class TriangleMesh>
-Mesh_result_3<> space_disassembling_mesh_3(const TriangleMesh& surface,
-                                           const Space_disassembling_options& options = {})
+template <class GT = CGAL::Default, class TriangleMesh>
+Mesh_result_3<internal::Traits_of_mesh<GT, TriangleMesh>>
+space_disassembling_mesh_3(const TriangleMesh& surface, const Space_disassembling_options& options = {})
 {
   Default_mesher_visitor visitor;
-  return space_disassembling_mesh_3(surface, options, visitor);
+  return space_disassembling_mesh_3<GT>(surface, options, visitor);
 }
 
 } // namespace RevisedDelaunay

@@ -48,16 +48,20 @@ struct Traditional_delaunay_options
  * (elephant.off: a non-manifold edge). With `drop_outside_tets`, the tets
  * whose centroid is outside the surface are dropped too.
  * Boundary facets that are surface facets carry its index in `input_facet`.
+ * \tparam GT a model of `RevisedDelaunayTraits_3` (doc/concepts.md); by
+ *         default the kernel of the surface's points.
  */
-template <class TriangleMesh, class Visitor>
-Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const Traditional_delaunay_options& options,
-                                            Visitor& visitor)
+template <class GT = CGAL::Default, class TriangleMesh, class Visitor>
+Mesh_result_3<internal::Traits_of_mesh<GT, TriangleMesh>>
+traditional_delaunay_mesh_3(const TriangleMesh& surface, const Traditional_delaunay_options& options,
+                            Visitor& visitor)
 {
-  using GT = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Point_3 = GT::Point_3;
-  Mesh_result_3<> result;
-  Surface_mesh_3 sm;
-  if constexpr(std::is_same<TriangleMesh, Surface_mesh_3>::value)
+  using Traits = internal::Traits_of_mesh<GT, TriangleMesh>;
+  using Point_3 = typename Traits::Point_3;
+  using Surface = CGAL::Surface_mesh<Point_3>;
+  Mesh_result_3<Traits> result;
+  Surface sm;
+  if constexpr(std::is_same<TriangleMesh, Surface>::value)
     sm = surface;
   else
     CGAL::copy_face_graph(surface, sm);
@@ -81,13 +85,13 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
   std::vector<Point_3> points;
   for(auto v : sm.vertices())
     points.push_back(sm.point(v));
-  Tetrahedral_mesh_3<GT> mesh;
+  Tetrahedral_mesh_3<Traits> mesh;
   std::size_t dropped = 0;
   const bool done =
       stage("Delaunay insertion", [&] {
         // Corners far out: the cut at them then leaves the convex hull (near
         // the box, flat hull facets have circumspheres reaching a corner).
-        Delaunay_3<GT> dt(points, 1e3);
+        Delaunay_3<Traits> dt(points, 1e3);
         const Insert_report r = dt.insert(points);
         if(r.duplicates > 0)
           result.notices.push_back(std::to_string(r.duplicates) + " duplicate surface points inserted once");
@@ -96,8 +100,8 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
       stage("cut outside tets", [&] {
         if(!options.drop_outside_tets)
           return;
-        const AABB_inside_oracle_3<Surface_mesh_3, GT> oracle(sm);
-        std::vector<typename Tetrahedral_mesh_3<GT>::Cell> kept;
+        const AABB_inside_oracle_3<Surface, Traits> oracle(sm);
+        std::vector<typename Tetrahedral_mesh_3<Traits>::Cell> kept;
         for(const auto& c : mesh.cells)
         {
           double s[3] = {0, 0, 0};
@@ -118,7 +122,7 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
         for(const auto& c : mesh.cells)
           for(Index v : c)
             id[v] = 0;
-        Tetrahedral_mesh_3<GT> compact;
+        Tetrahedral_mesh_3<Traits> compact;
         for(Index v = 0; v < mesh.points.size(); ++v)
           if(id[v] == 0)
           {
@@ -167,12 +171,12 @@ Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface, const T
   return result;
 }
 
-template <class TriangleMesh>
-Mesh_result_3<> traditional_delaunay_mesh_3(const TriangleMesh& surface,
-                                            const Traditional_delaunay_options& options = {})
+template <class GT = CGAL::Default, class TriangleMesh>
+Mesh_result_3<internal::Traits_of_mesh<GT, TriangleMesh>>
+traditional_delaunay_mesh_3(const TriangleMesh& surface, const Traditional_delaunay_options& options = {})
 {
   Default_mesher_visitor visitor;
-  return traditional_delaunay_mesh_3(surface, options, visitor);
+  return traditional_delaunay_mesh_3<GT>(surface, options, visitor);
 }
 
 } // namespace RevisedDelaunay

@@ -64,6 +64,9 @@ Delaunay_validation validate_delaunay(const DT& dt, std::size_t max_faces = 0, s
                           ? 1.0
                           : static_cast<double>(max_faces) / interior_faces;
   Portable_random rng(seed);
+  // Exact checks, through the core's traits.
+  const auto orientation = dt.geom_traits().orientation_3_object();
+  const auto side_of_oriented_sphere = dt.geom_traits().side_of_oriented_sphere_3_object();
   auto facet = [&](Index c, int i) {
     std::array<Index, 3> k{dt.vertex(c, (i + 1) & 3), dt.vertex(c, (i + 2) & 3), dt.vertex(c, (i + 3) & 3)};
     std::sort(k.begin(), k.end());
@@ -80,7 +83,7 @@ Delaunay_validation validate_delaunay(const DT& dt, std::size_t max_faces = 0, s
     const Point_3& p3 = dt.point(dt.vertex(c, 3));
     for(int i = 0; i < 4; ++i)
       used[dt.vertex(c, i)] = 1;
-    const CGAL::Orientation o = CGAL::orientation(p0, p1, p2, p3);
+    const CGAL::Orientation o = orientation(p0, p1, p2, p3);
     if(o == CGAL::NEGATIVE)
       ++r.inverted;
     else if(o == CGAL::ZERO)
@@ -113,7 +116,7 @@ Delaunay_validation validate_delaunay(const DT& dt, std::size_t max_faces = 0, s
         continue;
       ++r.faces_checked;
       const Point_3& q = dt.point(dt.vertex(nb, back));
-      if(CGAL::side_of_oriented_sphere(p0, p1, p2, p3, q) == CGAL::ON_POSITIVE_SIDE)
+      if(side_of_oriented_sphere(p0, p1, p2, p3, q) == CGAL::ON_POSITIVE_SIDE)
         ++r.non_delaunay;
     }
   }
