@@ -222,8 +222,6 @@ struct Inexact_predicates
  */
 struct Walk_location
 {
-  static constexpr bool uses_grid = false;
-
   template <class Core>
   class Locator
   {
@@ -250,8 +248,6 @@ struct Walk_location
  */
 struct Grid_location
 {
-  static constexpr bool uses_grid = true;
-
   template <class Core>
   using Locator = internal::Background_grid<Core>;
 };

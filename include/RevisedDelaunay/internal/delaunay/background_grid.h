@@ -87,8 +87,9 @@ public:
         d += (g[a] - x[a]) * (g[a] - x[a]);
       m_order.emplace_back(d, c);
     }
-    std::sort(m_order.begin(), m_order.end());
+    // Only the nearest few are tested: order just those.
     const std::size_t tests = std::min<std::size_t>(m_order.size(), max_tests);
+    std::partial_sort(m_order.begin(), m_order.begin() + static_cast<std::ptrdiff_t>(tests), m_order.end());
     for(std::size_t k = 0; k < tests; ++k)
       if(core.cell_contains(m_order[k].second, p))
         return m_order[k].second;
