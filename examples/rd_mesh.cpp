@@ -35,7 +35,8 @@ const char* usage =
     "  --algorithm A          space | revised | traditional | all   (default: space)\n"
     "  --granularity N        cubes along the longest side of the bounding box (default: 10)\n"
     "  --output FILE          .mesh (Medit), .vtu (VTK), .msh (Gmsh 4.1), .node (TetGen)\n"
-    "  --report R             table | json   (default: table, on stdout)\n"
+    "  --report R             table | json | none   (default: table, on stdout); none skips the\n"
+    "                         quality report but not the validity check (as fast as the mesher)\n"
     "  --seed N               random seed of the randomized steps (default: 0)\n"
     "  --repair               fill the holes of an open surface\n"
     "  --allow-missing-facets write the mesh even when a surface facet or vertex the mesher\n"
@@ -211,7 +212,7 @@ Options parse(int argc, char** argv)
     throw rd_cli::Usage_error("no input surface given");
   if(o.algorithm != "space" && o.algorithm != "revised" && o.algorithm != "traditional" && o.algorithm != "all")
     throw rd_cli::Usage_error("unknown algorithm '" + o.algorithm + "'");
-  if(o.report != "table" && o.report != "json")
+  if(o.report != "table" && o.report != "json" && o.report != "none")
     throw rd_cli::Usage_error("unknown report '" + o.report + "'");
   return o;
 }
@@ -320,7 +321,11 @@ int main(int argc, char** argv)
         throw std::runtime_error(algorithm + " mesher cancelled");
       for(const std::string& n : result.notices)
         visitor.on_notice(n);
-      Quality_report q = compute_quality_3(result.mesh, &surface);
+      Quality_report q;
+      if(o.report == "none")
+        q.validity = check_validity(result.mesh); // what decides whether the mesh is written
+      else
+        q = compute_quality_3(result.mesh, &surface);
       q.stage_times = result.stage_times;
       std::string label = algorithm;
       bool refused = false;
@@ -355,7 +360,7 @@ int main(int argc, char** argv)
       });
     if(o.report == "json")
       cli::print_quality_json(std::cout, columns);
-    else
+    else if(o.report == "table")
       cli::print_quality_table(std::cout, columns);
     // A failed or invalid mesh is never written and the run exits non-zero;
     // the side by side table of --algorithm all still shows it, marked.

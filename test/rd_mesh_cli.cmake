@@ -66,3 +66,8 @@ add_test(NAME cli.rd_mesh.formats_in_meshio
 add_test(NAME cli.rd_mesh.json_report
   COMMAND /usr/bin/python3 -c "import json,subprocess,sys; r=json.loads(subprocess.run([sys.argv[1],sys.argv[2],'--report','json','--quiet'],capture_output=True,check=True,text=True).stdout)['reports'][0]; assert r['validity']['valid'] and r['mesh']['output_tets']>0, r"
           $<TARGET_FILE:rd_mesh> ${RD_DATA_DIR}/meshes/sphere.off)
+
+# --report none: no report on stdout, the mesh written, read back by meshio.
+add_test(NAME cli.rd_mesh.report_none
+  COMMAND /usr/bin/python3 -c "import subprocess,sys,meshio; p=subprocess.run([sys.argv[1],sys.argv[2],'--algorithm','revised','--granularity','10','--report','none','--quiet','--output',sys.argv[3]],capture_output=True,text=True); assert p.returncode==0 and p.stdout=='', (p.returncode,p.stdout,p.stderr); m=meshio.read(sys.argv[3]); assert len(m.cells_dict['tetra'])>0"
+          $<TARGET_FILE:rd_mesh> ${RD_DATA_DIR}/meshes/sphere.off ${rd_cli_out}/report_none.mesh)

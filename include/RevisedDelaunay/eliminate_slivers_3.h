@@ -88,7 +88,6 @@ struct Sliver_elimination_report
 };
 
 namespace internal {
-
 template <class GT, class Visitor>
 class Sliver_eliminator_3
 {
@@ -201,10 +200,20 @@ private:
   using Entry = std::tuple<double, Index, std::uint32_t>;
   using Queue = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
 
-  void push(Queue& q, const Sliver_workspace_3<GT>& ws, Index c) const
+  // At most one entry per cell and version: the key depends on nothing
+  // else, so a second one would only be popped as stale (on the liver,
+  // duplicates made the heap 80 times the number of marked cells).
+  void push(Queue& q, const Sliver_workspace_3<GT>& ws, Index c)
   {
-    if(ws.is_alive(c) && marked(ws, c))
-      q.emplace(ws.min_dihedral(c), c, ws.version(c));
+    if(!ws.is_alive(c) || !marked(ws, c))
+      return;
+    if(m_queued.size() < ws.capacity())
+      m_queued.resize(ws.capacity(), 0);
+    const std::uint32_t tag = ws.version(c) + 1;
+    if(m_queued[c] == tag)
+      return;
+    m_queued[c] = tag;
+    q.emplace(ws.min_dihedral(c), c, ws.version(c));
   }
 
   // A cell whose neighbourhood changed is worth another try: flag it and
@@ -243,16 +252,17 @@ private:
             m_touched.push_back(n);
       begin = end;
     }
-    std::vector<Index> cells;
-    cells.swap(m_touched);
-    for(Index c : cells)
+    for(Index c : m_touched)
       touch(q, ws, c);
-    m_touched.clear();
+    m_touched_vertices.clear();
     for(Index s : m_slots)
       for(Index v : mesh.cells[s])
-        if(movable(ws, v) && std::find(m_touched.begin(), m_touched.end(), v) == m_touched.end())
-          m_touched.push_back(v);
-    for(Index v : m_touched)
+        if(movable(ws, v))
+          m_touched_vertices.push_back(v);
+    std::sort(m_touched_vertices.begin(), m_touched_vertices.end());
+    m_touched_vertices.erase(std::unique(m_touched_vertices.begin(), m_touched_vertices.end()),
+                             m_touched_vertices.end());
+    for(Index v : m_touched_vertices)
     {
       vertex_star(ws, v, m_star);
       for(Index c : m_star)
@@ -330,7 +340,7 @@ private:
       }
       ++m_move_tries[v];
       // A few rounds of hill climbing per vertex.
-      for(int round = 0; round < 3 && improve_vertex(ws, v, m_move, m_rng, m_star); ++round)
+      for(int round = 0; round < 3 && improve_vertex(ws, v, m_move, m_rng, m_star, m_cone); ++round)
       {
         moved = true;
         ++r.vertex_moves;
@@ -391,7 +401,7 @@ private:
             worst = -1;
             break;
           }
-          worst = std::min(worst, tet_quality(p0, p1, p2, p3).min_dihedral);
+          worst = std::min(worst, tet_min_dihedral(p0, p1, p2, p3));
           if(worst <= best)
             break;
         }
@@ -521,12 +531,14 @@ private:
   /// (a point p inside makes (f[0], f[1], f[2], p) positive).
   static std::vector<std::array<Index, 3>> cavity_faces(const Mesh& mesh, const std::vector<Index>& cavity)
   {
+    std::vector<Index> sorted(cavity);
+    std::sort(sorted.begin(), sorted.end());
     std::vector<std::array<Index, 3>> faces;
     for(Index o : cavity)
       for(int i = 0; i < 4; ++i)
       {
         const Index n = mesh.neighbors[o][i];
-        if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
+        if(n != no_index && std::binary_search(sorted.begin(), sorted.end(), n))
           continue;
         const auto& u = mesh.cells[o];
         faces.push_back({u[outward_facet[i][1]], u[outward_facet[i][0]], u[outward_facet[i][2]]});
@@ -536,22 +548,18 @@ private:
 
   /*!
    * When no candidate point improves as it is: the first few whose cone is
-   * valid (the cavity star-shaped from them) are moved within the cavity's
-   * kernel, by a compass search on the cone's worst min dihedral. The
-   * cavity's faces stay, so any position that keeps the cone positive is a
-   * valid insertion. True if one beats the cavity's worst angle.
+   * valid (the cavity star-shaped from them) get their position improved
+   * within the cavity's kernel, as a free vertex's is (`improve_apex()` over
+   * the cone, a few rounds). The cavity's faces stay, so any position that
+   * keeps the cone positive is a valid insertion. True if one beats the
+   * cavity's worst angle.
    */
   bool place_in_kernel(const Sliver_workspace_3<GT>& ws, Index c, const std::vector<qm::Vec3>& candidates,
-                       double& best, qm::Vec3& best_point, std::vector<Index>& best_cavity) const
+                       double& best, qm::Vec3& best_point, std::vector<Index>& best_cavity)
   {
     using Point_3 = typename GT::Point_3;
     const auto& mesh = ws.mesh();
-    const auto& t = mesh.cells[c];
-    double size = 0;
-    for(const auto& e : tet_edge_vertices)
-      size += std::sqrt(CGAL::to_double(GT().compute_squared_distance_3_object()(mesh.points[t[e[0]]], mesh.points[t[e[1]]]))) / 6;
     std::vector<Index> cavity;
-    std::vector<std::array<Point_3, 3>> cone;
     int tried = 0;
     for(bool bowyer_watson : {true, false})
       for(const qm::Vec3& x : candidates)
@@ -563,45 +571,23 @@ private:
         if(!insertion_cavity(ws, c, s, bowyer_watson, -1, cavity, worst_old, worst_new, false))
           continue;
         ++tried;
-        cone.clear();
+        m_cone.clear();
         for(const auto& f : cavity_faces(mesh, cavity))
-          cone.push_back({mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]]});
-        // Worst angle of the cone from y, -1 if not positive; stops once at
-        // or under `bar`.
-        auto worst_from = [&](const qm::Vec3& y, double bar) {
-          const Point_3 p(y[0], y[1], y[2]);
-          double w = 10;
-          for(const auto& f : cone)
-          {
-            if(!ws.positive(f[0], f[1], f[2], p))
-              return -1.0;
-            w = std::min(w, tet_quality(f[0], f[1], f[2], p).min_dihedral);
-            if(w <= bar)
-              return w;
-          }
-          return w;
-        };
-        qm::Vec3 y = x;
-        double fy = worst_new;
-        for(double step = 0.25 * size; step > 1e-3 * size;)
         {
-          bool moved = false;
-          for(int axis = 0; axis < 3 && !moved; ++axis)
-            for(double sign : {1.0, -1.0})
-            {
-              qm::Vec3 z = y;
-              z[axis] += sign * step;
-              const double fz = worst_from(z, fy);
-              if(fz > fy)
-              {
-                y = z;
-                fy = fz;
-                moved = true;
-                break;
-              }
-            }
-          if(!moved)
-            step *= 0.5;
+          const double q = tet_min_dihedral(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]], s);
+          m_cone.push_back(Cone_cell{{f[0], f[1], f[2], no_index}, 3, q, Index(m_cone.size())});
+        }
+        sort_cone(m_cone);
+        qm::Vec3 y = x, z;
+        double fy = worst_new, fz;
+        for(int round = 0; round < 4 && improve_apex(ws, m_cone, y, m_move, m_rng, z, fz); ++round)
+        {
+          y = z;
+          fy = fz;
+          const Point_3 p(y[0], y[1], y[2]);
+          for(Cone_cell& k : m_cone)
+            k.quality = tet_min_dihedral(mesh.points[k.v[0]], mesh.points[k.v[1]], mesh.points[k.v[2]], p);
+          sort_cone(m_cone);
         }
         if(fy > worst_old + m_move.min_gain && fy > best)
         {
@@ -626,6 +612,13 @@ private:
   {
     const auto& mesh = ws.mesh();
     auto P = [&](Index v) -> const typename GT::Point_3& { return mesh.points[v]; };
+    // s sees facet i of cell o from inside the cell beyond it (the facet, in
+    // the orientation the cavity's cone gets, is positive with s).
+    auto sees = [&](Index o, int i) {
+      const auto& u = mesh.cells[o];
+      return GT().orientation_3_object()(P(u[outward_facet[i][1]]), P(u[outward_facet[i][0]]),
+                                         P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE;
+    };
     // The cell holding s: a visibility walk from c (at most a few dozen
     // steps; the mesh near c need not be Delaunay, so a walk may cycle).
     Index start = c;
@@ -633,13 +626,13 @@ private:
     {
       if(step == 48)
         return false;
-      const auto& t = mesh.cells[start];
       int exit = -1;
       for(int i = 0; i < 4 && exit < 0; ++i)
       {
-        std::array<typename GT::Point_3, 4> pts{P(t[0]), P(t[1]), P(t[2]), P(t[3])};
-        pts[i] = s;
-        if(GT().orientation_3_object()(pts[0], pts[1], pts[2], pts[3]) == CGAL::NEGATIVE)
+        const auto& u = mesh.cells[start];
+        // s beyond facet i: the facet seen outward is positive with s.
+        if(GT().orientation_3_object()(P(u[outward_facet[i][0]]), P(u[outward_facet[i][1]]),
+                                       P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE)
           exit = i;
       }
       if(exit < 0)
@@ -648,75 +641,85 @@ private:
     }
     if(start == no_index)
       return false;
-    cavity.assign(1, start);
+    m_in_cavity.begin(mesh.cells.size());
+    auto in_cavity = [&](Index k) { return k != no_index && m_in_cavity.marked(k); };
+    auto add = [&](Index k) {
+      m_in_cavity.first(k);
+      cavity.push_back(k);
+    };
+    cavity.clear();
+    add(start);
     if(start != c)
-      cavity.push_back(c); // the sliver goes in any case
-    ws.new_visit();
-    for(Index k : cavity)
-      ws.first_visit(k);
-    for(std::size_t k = 0; bowyer_watson && k < cavity.size(); ++k)
+      add(c); // the sliver goes in any case
+    if(bowyer_watson)
     {
-      if(cavity.size() > 64)
-        return false;
-      for(Index n : mesh.neighbors[cavity[k]])
+      ws.new_visit();
+      for(Index k : cavity)
+        ws.first_visit(k);
+      for(std::size_t k = 0; k < cavity.size(); ++k)
       {
-        if(n == no_index || !ws.first_visit(n))
-          continue;
-        const auto& t = mesh.cells[n];
-        if(GT().side_of_bounded_sphere_3_object()(P(t[0]), P(t[1]), P(t[2]), P(t[3]), s) == CGAL::ON_BOUNDED_SIDE)
-          cavity.push_back(n);
+        if(cavity.size() > 64)
+          return false;
+        for(Index n : mesh.neighbors[cavity[k]])
+        {
+          if(n == no_index || !ws.first_visit(n))
+            continue;
+          const auto& t = mesh.cells[n];
+          // The cells are positive, so the oriented test (statically
+          // filtered in EPICK, unlike the bounded one) says the same.
+          if(GT().side_of_oriented_sphere_3_object()(P(t[0]), P(t[1]), P(t[2]), P(t[3]), s) == CGAL::ON_POSITIVE_SIDE)
+            add(n);
+        }
       }
     }
     // Cells across faces that s does not see join too (the cavity must be
     // star-shaped from s); a boundary face it does not see ends the try.
-    for(bool grown = true; grown;)
+    // Each face is tested once, when its cell joins: the least star-shaped
+    // cavity holding the start does not depend on the order.
+    m_faces_to_test.clear();
+    for(Index k : cavity)
+      for(int i = 0; i < 4; ++i)
+        m_faces_to_test.emplace_back(k, i);
+    while(!m_faces_to_test.empty())
     {
-      grown = false;
-      for(std::size_t k = 0; k < cavity.size() && !grown; ++k)
-      {
-        const Index o = cavity[k];
-        for(int i = 0; i < 4 && !grown; ++i)
-        {
-          const Index n = mesh.neighbors[o][i];
-          if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
-            continue;
-          const auto& u = mesh.cells[o];
-          if(GT().orientation_3_object()(P(u[outward_facet[i][1]]), P(u[outward_facet[i][0]]),
-                                         P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE)
-            continue;
-          if(n == no_index || cavity.size() >= 64)
-            return false;
-          cavity.push_back(n);
-          grown = true;
-        }
-      }
+      const auto [o, i] = m_faces_to_test.back();
+      m_faces_to_test.pop_back();
+      const Index n = mesh.neighbors[o][i];
+      if(in_cavity(n) || sees(o, i))
+        continue;
+      if(n == no_index || cavity.size() >= 64)
+        return false;
+      add(n);
+      for(int j = 0; j < 4; ++j)
+        m_faces_to_test.emplace_back(n, j);
     }
     worst_old = 10;
     for(Index k : cavity)
       worst_old = std::min(worst_old, ws.min_dihedral(k));
+    // Every face left on the cavity's boundary was seen when tested: the
+    // cone is positive. What is left: its worst angle, and no vertex inside.
     worst_new = 10;
-    std::vector<Index> on_faces, all;
+    ws.new_vertex_visit();
     for(Index o : cavity)
       for(int i = 0; i < 4; ++i)
       {
-        all.push_back(mesh.cells[o][i]);
-        const Index n = mesh.neighbors[o][i];
-        if(n != no_index && std::find(cavity.begin(), cavity.end(), n) != cavity.end())
+        if(in_cavity(mesh.neighbors[o][i]))
           continue;
         const auto& u = mesh.cells[o];
         const Index a = u[outward_facet[i][1]], b = u[outward_facet[i][0]], d = u[outward_facet[i][2]];
-        if(GT().orientation_3_object()(P(a), P(b), P(d), s) != CGAL::POSITIVE)
-          return false;
-        on_faces.insert(on_faces.end(), {a, b, d});
-        worst_new = std::min(worst_new, tet_quality(P(a), P(b), P(d), s).min_dihedral);
+        ws.first_vertex_visit(a);
+        ws.first_vertex_visit(b);
+        ws.first_vertex_visit(d);
+        worst_new = std::min(worst_new, tet_min_dihedral(P(a), P(b), P(d), s));
         if(prune && worst_new <= std::max(to_beat, worst_old + m_move.min_gain))
           return false; // cannot win: the rest is not worth computing
       }
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
-    std::sort(on_faces.begin(), on_faces.end());
-    on_faces.erase(std::unique(on_faces.begin(), on_faces.end()), on_faces.end());
-    return all.size() == on_faces.size();
+    // A vertex of the cavity on none of its faces would be left inside.
+    for(Index o : cavity)
+      for(Index v : mesh.cells[o])
+        if(ws.first_vertex_visit(v))
+          return false;
+    return true;
   }
 
   // One pass: the marked cells not yet tried since their neighbourhood last
@@ -724,6 +727,7 @@ private:
   std::size_t run_pass(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r, bool& cancelled)
   {
     Queue q;
+    m_queued.assign(ws.capacity(), 0);
     m_move_tries.assign(ws.mesh().points.size(), 0);
     for(Index c = 0; c < ws.capacity(); ++c)
       if(m_dirty[c])
@@ -747,7 +751,10 @@ private:
       const auto [score, c, version] = q.top();
       q.pop();
       (void)score;
-      if(!ws.is_alive(c) || ws.version(c) != version || !m_dirty[c] || !marked(ws, c))
+      if(!ws.is_alive(c) || ws.version(c) != version)
+        continue;
+      m_queued[c] = 0;
+      if(!m_dirty[c] || !marked(ws, c))
         continue;
       if(m_options.flips && try_flip(ws, c, q, r))
       {
@@ -787,8 +794,14 @@ private:
   std::mt19937 m_rng;
   double m_min_dihedral;
   Vertex_move_options m_move;
-  std::vector<Index> m_scratch_cells, m_scratch_ring, m_slots, m_star, m_touched;
+  std::vector<Index> m_scratch_cells, m_scratch_ring, m_slots, m_star, m_touched, m_touched_vertices;
+  std::vector<Cone_cell> m_cone;
+  // Cavity membership of `insertion_cavity()` (the workspace's visit marks
+  // are taken by its sphere tests); scratch, hence mutable.
+  mutable Visit_marks m_in_cavity;
+  mutable std::vector<std::pair<Index, int>> m_faces_to_test;
   std::vector<std::array<Index, 4>> m_new_cells;
+  std::vector<std::uint32_t> m_queued; // per cell slot: version + 1 of its queue entry, 0 if none
   std::vector<char> m_dirty; // per cell slot: worth trying
   std::vector<char> m_sd_dirty; // per cell slot: changed nearby since tried with the edge SD
   bool m_use_sd = true;      // the edge-SD criterion marks too (this pass)

@@ -120,7 +120,6 @@ struct Revised_delaunay_report
   std::size_t patches_refilled = 0;       ///< cavities re-filled (around edges and facet patches)
   std::size_t outer_regions_left_empty = 0; ///< outer sides of patches left empty (the cut drops them)
   std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
-  std::size_t adjacency_errors_before = 0;
   bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
   // §3.9
   bool slivers_eliminated = false;
@@ -149,7 +148,7 @@ struct Revised_delaunay_report
                 " still missing (" + s(edges_still_missing) + " edges), " + s(steiner_points) +
                 " free Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " cavities re-filled (" +
                 s(outer_regions_left_empty) + " outer sides left empty), " + s(recovery_rounds) + " rounds, " +
-                s(adjacency_errors_before) + "/" + s(adjacency_errors) + " adjacency errors");
+                s(adjacency_errors) + " adjacency errors");
     l.push_back("cut: " + s(tets_removed_outside) + " of " + s(tets_before_cut) + " tets removed (" +
                 (boundary_is_surface ? "across the surface facets" : "by centroid test") + "), " +
                 s(centroid_disagreements) + " of " + s(centroid_tests) + " tested differ from the centroid test");
@@ -427,9 +426,10 @@ private:
   {
     std::vector<Index> missing = missing_facets(m_work, m_core_facets);
     m_report.missing_facets_found = missing.size();
-    m_report.adjacency_errors_before = adjacency_errors(m_work);
     if(m_options.recover_boundary && !missing.empty())
       missing = recover(missing);
+    // Once, after the repair: the core's own output is checked by its tests,
+    // and an error it made would still be here.
     m_report.adjacency_errors = adjacency_errors(m_work);
     m_report.facets_still_missing = missing.size();
     m_report.facets_recovered = m_report.missing_facets_found - std::min(m_report.missing_facets_found, missing.size());
@@ -555,25 +555,54 @@ private:
         m_mesh.points.push_back(m_work.points[v]);
         m_mesh.input_vertex.push_back(m_vertex_kind[v]);
       }
+    std::vector<Index> cell_id(n, no_index);
     for(Index c = 0; c < n; ++c)
       if(m_work.alive[c] && inside[c])
       {
+        cell_id[c] = static_cast<Index>(m_mesh.cells.size());
         const auto& t = m_work.cells[c];
         m_mesh.cells.push_back({new_id[t[0]], new_id[t[1]], new_id[t[2]], new_id[t[3]]});
       }
-    m_mesh.update_adjacency();
+    if(m_report.adjacency_errors == 0)
+    {
+      // The working mesh's links are sound (checked): renumber them, a link
+      // to a cell left out becoming boundary, rather than hash every facet
+      // again. Same neighbours and boundary order as update_adjacency().
+      m_mesh.neighbors.assign(m_mesh.cells.size(), {no_index, no_index, no_index, no_index});
+      m_mesh.boundary.clear();
+      for(Index c = 0; c < n; ++c)
+        if(cell_id[c] != no_index)
+          for(int i = 0; i < 4; ++i)
+          {
+            const Index nb = m_work.neighbors[c][i];
+            const Index k = cell_id[c];
+            m_mesh.neighbors[k][i] = nb == no_index ? no_index : cell_id[nb];
+            if(m_mesh.neighbors[k][i] != no_index)
+              continue;
+            Boundary_facet f;
+            for(int j = 0; j < 3; ++j)
+              f.vertices[j] = m_mesh.cells[k][outward_facet[i][j]];
+            f.cell = k;
+            f.local_facet = i;
+            f.input_facet = no_index;
+            m_mesh.boundary.push_back(f);
+          }
+    }
+    else
+      m_mesh.update_adjacency();
     tag_boundary();
   }
 
   /// Sets each boundary facet's input_facet to the surface facet it is.
   void tag_boundary()
   {
-    std::unordered_map<Triple, Index, Triple_hash> facet_of;
-    for(Index f = 0; f < m_facets.size(); ++f)
-    {
-      const auto& t = m_facets[f];
-      facet_of.emplace(sorted_triple(t[0], t[1], t[2]), f);
-    }
+    auto& facet_of = m_facet_of; // built once: this runs after the cut and after the sliver step
+    if(facet_of.empty())
+      for(Index f = 0; f < m_facets.size(); ++f)
+      {
+        const auto& t = m_facets[f];
+        facet_of.emplace(sorted_triple(t[0], t[1], t[2]), f);
+      }
     for(Boundary_facet& b : m_mesh.boundary)
     {
       const Index a = m_mesh.input_vertex[b.vertices[0]], c = m_mesh.input_vertex[b.vertices[1]],
@@ -633,6 +662,7 @@ private:
   std::vector<Index> m_surface_vertex;  // surface vertex -> core vertex
   std::vector<Triple> m_core_facets;
   std::unordered_set<Triple, Triple_hash> m_surface_faces;
+  std::unordered_map<Triple, Index, Triple_hash> m_facet_of; // sorted surface facet -> its index (tag_boundary)
   Index m_corners = 8;
   Mesh m_mesh;
 };

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 #ifdef RD_DEBUG_RECOVERY
@@ -62,28 +63,40 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   Edge_recovery<GT> edges(ws);
   Facet_recovery<GT> faces(ws);
 
-  auto missing_edges = [&]() {
-    std::vector<std::array<Index, 2>> out;
-    std::vector<std::uint64_t> seen;
+  // One pass over the cells' faces finds the missing facets; an edge of a
+  // facet that is there is there. After that only what is still missing
+  // is looked at again: recovered edges and facets are never removed, and
+  // the scan at the end checks every facet once more.
+  auto full_scan = [&]() {
+    std::vector<Triple> keys;
+    keys.reserve(facets.size());
     for(const Triple& t : facets)
+      keys.push_back(sorted_triple(t[0], t[1], t[2]));
+    return missing_facets(m, keys);
+  };
+  std::vector<Index> open_facets = full_scan();
+  std::vector<std::array<Index, 2>> open_edges;
+  {
+    std::vector<std::uint64_t> seen;
+    for(Index f : open_facets)
       for(int k = 0; k < 3; ++k)
-        seen.push_back(edge_key(t[k], t[(k + 1) % 3]));
+        seen.push_back(edge_key(facets[f][k], facets[f][(k + 1) % 3]));
     std::sort(seen.begin(), seen.end());
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
     for(std::uint64_t e : seen)
-    {
-      const Index a = Index(e >> 32), b = Index(e & 0xFFFFFFFFu);
-      if(!ws.has_edge(a, b))
-        out.push_back({a, b});
-    }
-    return out;
+      open_edges.push_back({Index(e >> 32), Index(e & 0xFFFFFFFFu)});
+  }
+  auto missing_edges = [&]() {
+    open_edges.erase(std::remove_if(open_edges.begin(), open_edges.end(),
+                                    [&](const std::array<Index, 2>& e) { return ws.has_edge(e[0], e[1]); }),
+                     open_edges.end());
+    return open_edges;
   };
   auto missing_facets_now = [&]() {
-    std::vector<Index> out;
-    for(Index f = 0; f < facets.size(); ++f)
-      if(!ws.has_face(facets[f][0], facets[f][1], facets[f][2]))
-        out.push_back(f);
-    return out;
+    open_facets.erase(std::remove_if(open_facets.begin(), open_facets.end(),
+                                     [&](Index f) { return ws.has_face(facets[f][0], facets[f][1], facets[f][2]); }),
+                      open_facets.end());
+    return open_facets;
   };
 
   std::vector<Index> missing = missing_facets_now();
@@ -183,7 +196,7 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
                  kind[facets[f][0]], kind[facets[f][1]], kind[facets[f][2]], int(ws.has_edge(facets[f][0], facets[f][1])),
                  int(ws.has_edge(facets[f][1], facets[f][2])), int(ws.has_edge(facets[f][2], facets[f][0])));
 #endif
-  missing = missing_facets_now();
+  missing = full_scan();
   report.facets_still_missing = missing.size();
   report.counts = ws.counts();
   return missing;

@@ -14,6 +14,7 @@
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVERY_WORKSPACE_H
 
 #include <RevisedDelaunay/internal/recovery/working_mesh.h>
+#include <RevisedDelaunay/internal/visit_marks.h>
 
 #include <CGAL/enum.h>
 #include <CGAL/number_utils.h>
@@ -69,7 +70,7 @@ public:
       m_orientation(traits.orientation_3_object())
   {
     m_vcell.assign(m_.points.size(), no_index);
-    m_cell_stamp.assign(m_.cells.size(), 0);
+    m_cell_stamp.grow(m_.cells.size());
     for(Index c = 0; c < m_.cells.size(); ++c)
     {
       if(!m_.alive[c])
@@ -114,24 +115,9 @@ public:
   }
 
   /// Starts a visit: `mark(c)` is then true once per cell.
-  void new_visit()
-  {
-    if(m_cell_stamp.size() < m_.cells.size())
-      m_cell_stamp.resize(m_.cells.size(), 0);
-    if(++m_epoch == 0)
-    {
-      std::fill(m_cell_stamp.begin(), m_cell_stamp.end(), 0);
-      m_epoch = 1;
-    }
-  }
-  bool mark(Index c)
-  {
-    if(m_cell_stamp[c] == m_epoch)
-      return false;
-    m_cell_stamp[c] = m_epoch;
-    return true;
-  }
-  bool marked(Index c) const { return c < m_cell_stamp.size() && m_cell_stamp[c] == m_epoch; }
+  void new_visit() { m_cell_stamp.begin(m_.cells.size()); }
+  bool mark(Index c) { return m_cell_stamp.first(c); }
+  bool marked(Index c) const { return m_cell_stamp.marked(c); }
 
   /// Cells holding vertex v, by a walk across the faces holding v.
   void star(Index v, std::vector<Index>& out)
@@ -637,8 +623,7 @@ private:
           if(s == no_index || !m_.alive[s] || m_.index_of(s, v) < 0)
             m_vcell[v] = o.second.across;
         }
-    if(m_cell_stamp.size() < m_.cells.size())
-      m_cell_stamp.resize(m_.cells.size(), 0);
+    m_cell_stamp.grow(m_.cells.size());
     if(slots_out)
       *slots_out = slot;
   }
@@ -651,8 +636,7 @@ private:
   typename GT::Orientation_3 m_orientation;
   std::vector<Index> m_vcell;
   std::vector<Index> m_free;
-  std::vector<std::uint32_t> m_cell_stamp;
-  std::uint32_t m_epoch = 0;
+  Visit_marks m_cell_stamp;
   std::vector<Index> m_tmp, m_ring_cells, m_ring;
   Recovery_counts m_counts;
 };

@@ -71,11 +71,21 @@ std::vector<Index> missing_facets(const Working_mesh<Point_3>& m, const std::vec
   index.reserve(2 * facets.size() + 16);
   for(Index f = 0; f < facets.size(); ++f)
     index.emplace(facets[f], f);
+  // Most faces hold a vertex of no facet (an interior point, a corner):
+  // a flag per vertex skips them before the hash.
+  std::vector<char> on_facet(m.points.size(), 0);
+  for(const Triple& t : facets)
+    for(Index v : t)
+      if(v < on_facet.size())
+        on_facet[v] = 1;
   std::vector<char> found(facets.size(), 0);
   for(Index c = 0; c < m.cells.size(); ++c)
     if(m.alive[c])
       for(int i = 0; i < 4; ++i)
       {
+        const auto& t = m.cells[c];
+        if(!on_facet[t[(i + 1) & 3]] || !on_facet[t[(i + 2) & 3]] || !on_facet[t[(i + 3) & 3]])
+          continue;
         auto it = index.find(m.face(c, i));
         if(it != index.end())
           found[it->second] = 1;

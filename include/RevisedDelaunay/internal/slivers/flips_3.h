@@ -12,6 +12,7 @@
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/internal/quality/quality_measures.h>
+#include <RevisedDelaunay/internal/visit_marks.h>
 
 #include <CGAL/enum.h>
 
@@ -28,56 +29,151 @@
 namespace RevisedDelaunay {
 namespace internal {
 
-/// The two measures the sliver elimination works with.
-struct Tet_quality
+/*!
+ * atan2(y, x) for y >= 0, within 1e-15 of libm's: an odd polynomial of
+ * degree 19 (least squares on Chebyshev nodes) after reducing y / x to
+ * [-tan(pi/8), tan(pi/8)]. Plain arithmetic, so the same bits on every
+ * run; libm's atan2 was a tenth of the sliver step. x <= 0 (not reached by
+ * a min dihedral, which is acute) goes to libm.
+ */
+inline double angle_of(double y, double x)
 {
-  double min_dihedral; ///< radians
-  double edge_sd;      ///< edge-length SD over mean, as `Tet_measures::edge_sd_ratio`
-};
+  if(!(x > 0) || !(y >= 0))
+    return std::atan2(y, x);
+  constexpr double pi_2 = 1.5707963267948966, pi_4 = 0.78539816339744831;
+  constexpr double tan_pi_8 = 0.41421356237309503, tan_3pi_8 = 2.4142135623730949;
+  double base = 0, u;
+  if(y > tan_3pi_8 * x)
+  {
+    base = pi_2;
+    u = -x / y;
+  }
+  else if(y > tan_pi_8 * x)
+  {
+    base = pi_4;
+    u = (y - x) / (y + x);
+  }
+  else
+    u = y / x;
+  static constexpr double c[10] = {0.99999999999998967,  -0.33333333332934656, 0.19999999948951899,
+                                   -0.14285711291125255, 0.11111014314100054,  -0.090890186897466363,
+                                   0.076689609542339832, -0.064816553558310092, 0.049539964521229121,
+                                   -0.02444960271983207};
+  const double z = u * u;
+  double p = c[9];
+  for(int k = 8; k >= 0; --k)
+    p = p * z + c[k];
+  return base + u * p;
+}
 
 /*!
- * The min dihedral angle and edge SD ratio of a tet, as `tet_measures()`
- * computes them but cheaper: the smallest angle has the largest cosine, so
- * only that edge needs its atan2 (the hot spot of the flips and moves).
+ * The face normals of a tet and the edge of its smallest dihedral angle.
+ * That angle has the largest cosine; `key` is the cosine squared with its
+ * sign, larger for a smaller angle, found without a square root (the
+ * reciprocals keep every product near 1, so no scale in the supported
+ * coordinate range overflows or underflows).
  */
+struct Min_dihedral_edge
+{
+  std::array<qm::Vec3, 4> n;
+  int k = 0, l = 0;
+  double key = 1;
+};
+
 template <class Point>
-Tet_quality tet_quality(const Point& q0, const Point& q1, const Point& q2, const Point& q3)
+Min_dihedral_edge min_dihedral_edge(const Point& q0, const Point& q1, const Point& q2, const Point& q3)
 {
   using namespace qm;
   const std::array<Vec3, 4> p{to_vec3(q0), to_vec3(q1), to_vec3(q2), to_vec3(q3)};
   static constexpr int face[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  std::array<Vec3, 4> n;
-  std::array<double, 4> nn;
+  Min_dihedral_edge m;
+  std::array<double, 4> inv;
   for(int k = 0; k < 4; ++k)
   {
-    n[k] = cross(sub(p[face[k][1]], p[face[k][0]]), sub(p[face[k][2]], p[face[k][0]]));
-    nn[k] = norm(n[k]);
+    m.n[k] = cross(sub(p[face[k][1]], p[face[k][0]]), sub(p[face[k][2]], p[face[k][0]]));
+    const double n2 = dot(m.n[k], m.n[k]);
+    inv[k] = n2 > 0 ? 1 / n2 : 0;
   }
-  double best_cos = -2, len_sum = 0;
-  int best = 0;
-  std::array<double, 6> len;
+  m.key = -2;
   for(int e = 0; e < 6; ++e)
   {
     const int k = tet_edge_vertices[5 - e][0], l = tet_edge_vertices[5 - e][1];
-    const double denom = nn[k] * nn[l];
-    const double c = denom > 0 ? -dot(n[k], n[l]) / denom : 1; // a degenerate face: angle 0
-    if(c > best_cos)
+    const double d = -dot(m.n[k], m.n[l]);
+    // A degenerate face: angle 0 there.
+    const double key = inv[k] > 0 && inv[l] > 0 ? (d * inv[k]) * (std::abs(d) * inv[l]) : 1;
+    if(key > m.key)
     {
-      best_cos = c;
-      best = e;
+      m.key = key;
+      m.k = k;
+      m.l = l;
     }
+  }
+  return m;
+}
+
+/// The angle of `min_dihedral_edge()`'s edge (radians).
+inline double min_dihedral_angle(const Min_dihedral_edge& m)
+{
+  return angle_of(qm::norm(qm::cross(m.n[m.k], m.n[m.l])), -qm::dot(m.n[m.k], m.n[m.l]));
+}
+
+/*!
+ * The min dihedral angle of a tet (radians), as `tet_measures()` gives it
+ * but cheaper (`min_dihedral_edge()`, then one angle). The sliver step
+ * evaluates this for every candidate cell of every operation.
+ */
+template <class Point>
+double tet_min_dihedral(const Point& q0, const Point& q1, const Point& q2, const Point& q3)
+{
+  return min_dihedral_angle(min_dihedral_edge(q0, q1, q2, q3));
+}
+
+/*!
+ * The key of `min_dihedral_edge()` for an angle `bar` (radians): a tet
+ * whose key is at least this has a min dihedral of at most `bar`, up to
+ * rounding. +inf for a negative bar (no tet is below it).
+ */
+inline double min_dihedral_key_of(double bar)
+{
+  if(bar < 0)
+    return std::numeric_limits<double>::infinity();
+  const double c = std::cos(bar);
+  return c * std::abs(c);
+}
+
+/// The two measures the sliver elimination works with.
+struct Tet_quality
+{
+  double min_dihedral; ///< radians, exactly `tet_min_dihedral()`
+  double edge_sd;      ///< edge-length SD over mean, as `Tet_measures::edge_sd_ratio`
+};
+
+/// The edge-length SD over the mean of a tet (the paper's sliver measure).
+template <class Point>
+double tet_edge_sd(const Point& q0, const Point& q1, const Point& q2, const Point& q3)
+{
+  using namespace qm;
+  const std::array<Vec3, 4> p{to_vec3(q0), to_vec3(q1), to_vec3(q2), to_vec3(q3)};
+  std::array<double, 6> len;
+  double len_sum = 0;
+  for(int e = 0; e < 6; ++e)
+  {
     len[e] = norm(sub(p[tet_edge_vertices[e][1]], p[tet_edge_vertices[e][0]]));
     len_sum += len[e];
   }
-  const int k = tet_edge_vertices[5 - best][0], l = tet_edge_vertices[5 - best][1];
-  Tet_quality q;
-  q.min_dihedral = std::atan2(norm(cross(n[k], n[l])), -dot(n[k], n[l]));
   const double mean = len_sum / 6;
   double var = 0;
   for(double x : len)
     var += (x - mean) * (x - mean);
-  q.edge_sd = mean > 0 ? std::sqrt(var / 6) / mean : std::numeric_limits<double>::infinity();
-  return q;
+  return mean > 0 ? std::sqrt(var / 6) / mean : std::numeric_limits<double>::infinity();
+}
+
+/// Both measures; the angle is bit for bit `tet_min_dihedral()`'s, so that
+/// cached and candidate angles compare exactly.
+template <class Point>
+Tet_quality tet_quality(const Point& q0, const Point& q1, const Point& q2, const Point& q3)
+{
+  return Tet_quality{tet_min_dihedral(q0, q1, q2, q3), tet_edge_sd(q0, q1, q2, q3)};
 }
 
 /*!
@@ -132,23 +228,11 @@ public:
   bool on_boundary(Index v) const { return m_on_boundary[v]; }
 
   /// Starts a new visit (of a star, say): `first_visit()` is true once per cell.
-  void new_visit() const
-  {
-    if(m_visit.size() < m_mesh.cells.size())
-      m_visit.resize(m_mesh.cells.size(), 0);
-    if(++m_visit_epoch == 0) // wrapped around: forget every old mark
-    {
-      std::fill(m_visit.begin(), m_visit.end(), 0);
-      m_visit_epoch = 1;
-    }
-  }
-  bool first_visit(Index c) const
-  {
-    if(m_visit[c] == m_visit_epoch)
-      return false;
-    m_visit[c] = m_visit_epoch;
-    return true;
-  }
+  void new_visit() const { m_visit.begin(m_mesh.cells.size()); }
+  bool first_visit(Index c) const { return m_visit.first(c); }
+  /// The same for vertices: `first_vertex_visit()` is true once per vertex.
+  void new_vertex_visit() const { m_vertex_visit.begin(m_mesh.points.size()); }
+  bool first_vertex_visit(Index v) const { return m_vertex_visit.first(v); }
 
   /// Recomputes the cached measures of cell `c` and makes older queue entries stale.
   void rescore(Index c)
@@ -396,9 +480,8 @@ private:
   std::vector<bool> m_on_boundary;
   std::vector<Index> m_free;
   std::vector<Index> m_removed; // vertices without cells
-  // Visit marks of `new_visit()`; mutable as they are scratch, not state.
-  mutable std::vector<std::uint32_t> m_visit;
-  mutable std::uint32_t m_visit_epoch = 0;
+  // Visit marks; mutable as they are scratch, not state.
+  mutable Visit_marks m_visit, m_vertex_visit;
 };
 
 /// Kinds of flips.
@@ -428,109 +511,6 @@ struct Flip_candidate
   double min_dihedral = -1; ///< worst min dihedral (radians) of the new cells
   double max_edge_sd = 0;   ///< worst edge SD ratio of the new cells
 };
-
-/*!
- * Builds the candidate that replaces `old_cells` by cells on the vertex sets
- * `tuples`. Each new cell takes its orientation from an outer face of the
- * cavity it contains (seen from inside as the old cell saw it), so that the
- * new cells' boundary is the cavity's. Returns false unless every outer face
- * is used once, every other face of the new cells is shared by two of them,
- * and every new cell is positive (exact); also false as soon as a new cell's
- * min dihedral is below `reject_below` or at most `reject_at_or_below`.
- */
-template <class GT>
-bool make_flip_candidate(const Sliver_workspace_3<GT>& ws, const Index* old_cells, int n_old,
-                         const std::array<Index, 4>* tuples, int n_new, Flip_kind kind, Flip_candidate& out,
-                         double reject_below = -1, double reject_at_or_below = -1)
-{
-  const auto& mesh = ws.mesh();
-  // Outer faces, oriented outward as their old cell has them.
-  std::array<std::array<Index, 3>, 16> okey, oface;
-  int n_outer = 0;
-  for(int k = 0; k < n_old; ++k)
-  {
-    const Index o = old_cells[k];
-    for(int i = 0; i < 4; ++i)
-    {
-      const Index n = mesh.neighbors[o][i];
-      if(std::find(old_cells, old_cells + n_old, n) != old_cells + n_old)
-        continue;
-      okey[n_outer] = mesh.facet_key(o, i);
-      for(int j = 0; j < 3; ++j)
-        oface[n_outer][j] = mesh.cells[o][outward_facet[i][j]];
-      ++n_outer;
-    }
-  }
-
-  std::array<int, 16> used{};
-  std::array<std::array<Index, 3>, 16> inner;
-  std::array<int, 16> inner_count{};
-  int n_inner = 0;
-  for(int k = 0; k < n_new; ++k)
-  {
-    const std::array<Index, 4>& t = tuples[k];
-    bool oriented = false;
-    for(int i = 0; i < 4; ++i)
-    {
-      std::array<Index, 3> key{t[(i + 1) % 4], t[(i + 2) % 4], t[(i + 3) % 4]};
-      std::sort(key.begin(), key.end());
-      int f = 0;
-      while(f < n_outer && okey[f] != key)
-        ++f;
-      if(f < n_outer)
-      {
-        ++used[f];
-        if(!oriented)
-        {
-          // Facet 0 of (apex, a, b, c) is (a, b, c) seen outward.
-          out.new_cells[k] = {t[i], oface[f][0], oface[f][1], oface[f][2]};
-          oriented = true;
-        }
-        continue;
-      }
-      int g = 0;
-      while(g < n_inner && inner[g] != key)
-        ++g;
-      if(g == n_inner)
-      {
-        if(n_inner == 16)
-          return false;
-        inner[n_inner++] = key;
-      }
-      ++inner_count[g];
-    }
-    if(!oriented)
-      return false;
-  }
-  for(int f = 0; f < n_outer; ++f)
-    if(used[f] != 1)
-      return false;
-  for(int g = 0; g < n_inner; ++g)
-    if(inner_count[g] != 2)
-      return false;
-
-  double worst = 10, worst_sd = 0;
-  for(int k = 0; k < n_new; ++k)
-  {
-    const auto& c = out.new_cells[k];
-    const auto &p0 = mesh.points[c[0]], &p1 = mesh.points[c[1]], &p2 = mesh.points[c[2]], &p3 = mesh.points[c[3]];
-    if(!ws.positive(p0, p1, p2, p3))
-      return false;
-    const Tet_quality m = tet_quality(p0, p1, p2, p3);
-    // Pruning: the caller would discard a candidate this bad anyway.
-    if(m.min_dihedral < reject_below || m.min_dihedral <= reject_at_or_below)
-      return false;
-    worst = std::min(worst, m.min_dihedral);
-    worst_sd = std::max(worst_sd, m.edge_sd);
-  }
-  out.kind = kind;
-  out.n_old = n_old;
-  std::copy(old_cells, old_cells + n_old, out.old_cells.begin());
-  out.n_new = n_new;
-  out.min_dihedral = worst;
-  out.max_edge_sd = worst_sd;
-  return true;
-}
 
 /*!
  * The cells around the interior edge (u, v) of cell `c`, in order, and the
@@ -580,12 +560,14 @@ bool edge_ring(const Sliver_workspace_3<GT>& ws, Index c, Index u, Index v, int 
  * the polygon's chains (Shewchuk, "Two discrete optimization algorithms for
  * the topological improvement of tetrahedral meshes"). Every new cell must
  * be positive (exact): positive cells with the cavity's outer faces tile it.
- * False when no triangulation has all cells positive and a worst angle above
- * `reject_at_or_below`.
+ * False when no triangulation has all cells positive, a worst angle above
+ * `reject_at_or_below` and none below `reject_below`. With a ring of 3 this
+ * is the 3-2 flip, with a ring of 4 the better of the two 4-4 flips.
  */
 template <class GT>
 bool best_edge_removal(const Sliver_workspace_3<GT>& ws, Index u, Index v, const std::vector<Index>& cells,
-                       const std::vector<Index>& ring, double reject_at_or_below, Flip_candidate& out)
+                       const std::vector<Index>& ring, double reject_at_or_below, Flip_candidate& out,
+                       double reject_below = -1)
 {
   const auto& mesh = ws.mesh();
   const int n = static_cast<int>(ring.size());
@@ -644,8 +626,8 @@ bool best_edge_removal(const Sliver_workspace_3<GT>& ws, Index u, Index v, const
         q = -1;
         break;
       }
-      q = std::min(q, tet_quality(p0, p1, p2, p3).min_dihedral);
-      if(q <= reject_at_or_below)
+      q = std::min(q, tet_min_dihedral(p0, p1, p2, p3));
+      if(q <= reject_at_or_below || q < reject_below)
       {
         q = -1;
         break;
@@ -698,8 +680,8 @@ bool best_edge_removal(const Sliver_workspace_3<GT>& ws, Index u, Index v, const
     {
       out.new_cells[out.n_new++] = *c;
       const auto& t = *c;
-      worst_sd = std::max(worst_sd, tet_quality(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]],
-                                                mesh.points[t[3]]).edge_sd);
+      worst_sd = std::max(worst_sd, tet_edge_sd(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]],
+                                                mesh.points[t[3]]));
     }
     stack[top++] = {i, k};
     stack[top++] = {k, j};
@@ -719,7 +701,15 @@ bool best_edge_removal(const Sliver_workspace_3<GT>& ws, Index u, Index v, const
  * edge removal of each of its interior edges of degree 5 to
  * `max_edge_removal_ring` (if `allow_edge_removal`). Returns the
  * candidate whose worst new cell has the largest min dihedral (first one on
- * ties); its `kind` is `none` when no flip is possible.
+ * ties) and is no worse than the worst cell it removes; its `kind` is `none`
+ * when there is none.
+ *
+ * The new cells are written in closed form, oriented from the old cells'
+ * vertex order: for a 2-3 flip across the facet (f0, f1, f2) of `c`, seen
+ * outward from `c` with apexes p (in `c`) and q (beyond), the cells
+ * (f0, f1, p, q), (f1, f2, p, q), (f2, f0, p, q) are all positive exactly
+ * when the segment pq crosses the facet, and then they tile the two old
+ * cells; the edge flips go through `best_edge_removal()`.
  */
 template <class GT>
 Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_23, bool allow_32, bool allow_44,
@@ -728,17 +718,7 @@ Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_2
 {
   const auto& mesh = ws.mesh();
   Flip_candidate best, cand;
-  auto consider = [&](const Index* olds, int n_old, const std::array<Index, 4>* tuples, int n_new, Flip_kind k) {
-    // A flip that makes a cell worse than the worst one it removes is never
-    // accepted, nor is one no better than the best so far.
-    double old_min = 10;
-    for(int j = 0; j < n_old; ++j)
-      old_min = std::min(old_min, ws.min_dihedral(olds[j]));
-    const double best_min = best.kind == Flip_kind::none ? -1 : best.min_dihedral;
-    if(make_flip_candidate(ws, olds, n_old, tuples, n_new, k, cand, old_min, best_min) &&
-       (best.kind == Flip_kind::none || cand.min_dihedral > best.min_dihedral))
-      best = cand;
-  };
+  auto best_min = [&] { return best.kind == Flip_kind::none ? -1.0 : best.min_dihedral; };
   const auto t = mesh.cells[c];
   if(allow_23)
     for(int i = 0; i < 4; ++i)
@@ -746,17 +726,40 @@ Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_2
       const Index n = mesh.neighbors[c][i];
       if(n == no_index)
         continue;
-      const Index p = t[i];
-      const Index a = t[(i + 1) % 4], b = t[(i + 2) % 4], d = t[(i + 3) % 4];
-      Index q = no_index;
-      for(Index w : mesh.cells[n])
-        if(w != a && w != b && w != d)
-          q = w;
-      if(q == no_index || q == p)
+      int j = 0;
+      while(j < 4 && mesh.neighbors[n][j] != c)
+        ++j;
+      if(j == 4)
+        continue; // not reached in a conforming mesh
+      const Index p = t[i], q = mesh.cells[n][j];
+      const Index f[3] = {t[outward_facet[i][0]], t[outward_facet[i][1]], t[outward_facet[i][2]]};
+      const double old_min = std::min(ws.min_dihedral(c), ws.min_dihedral(n));
+      const double bar = best_min();
+      double worst = 10;
+      bool ok = true;
+      for(int k = 0; k < 3 && ok; ++k)
+      {
+        cand.new_cells[k] = {f[k], f[(k + 1) % 3], p, q};
+        const auto& u = cand.new_cells[k];
+        const auto &p0 = mesh.points[u[0]], &p1 = mesh.points[u[1]], &p2 = mesh.points[u[2]], &p3 = mesh.points[u[3]];
+        if(!ws.positive(p0, p1, p2, p3))
+          ok = false;
+        else
+        {
+          const double m = tet_min_dihedral(p0, p1, p2, p3);
+          worst = std::min(worst, m);
+          ok = !(m < old_min || m <= bar);
+        }
+      }
+      if(!ok)
         continue;
-      const std::array<Index, 4> tuples[3] = {{p, q, a, b}, {p, q, b, d}, {p, q, d, a}};
-      const Index olds[2] = {c, n};
-      consider(olds, 2, tuples, 3, Flip_kind::flip_23);
+      cand.kind = Flip_kind::flip_23;
+      cand.old_cells[0] = c;
+      cand.old_cells[1] = n;
+      cand.n_old = 2;
+      cand.n_new = 3;
+      cand.min_dihedral = worst;
+      best = cand;
     }
   if(allow_32 || allow_44 || allow_edge_removal)
     for(const auto& e : tet_edge_vertices)
@@ -764,30 +767,25 @@ Flip_candidate best_flip(const Sliver_workspace_3<GT>& ws, Index c, bool allow_2
       const Index u = t[e[0]], v = t[e[1]];
       if(!edge_ring(ws, c, u, v, allow_edge_removal ? max_edge_removal_ring : 4, scratch_cells, scratch_ring))
         continue;
-      const auto& r = scratch_ring;
-      if(scratch_cells.size() == 3 && allow_32)
-      {
-        const std::array<Index, 4> tuples[2] = {{u, r[0], r[1], r[2]}, {v, r[0], r[1], r[2]}};
-        consider(scratch_cells.data(), 3, tuples, 2, Flip_kind::flip_32);
-      }
-      else if(scratch_cells.size() == 4 && allow_44)
-        for(int s = 0; s < 2; ++s)
-        {
-          // New edge r[s] r[s+2]; the other two ring vertices become apexes.
-          const Index a = r[s], b = r[s + 1], cc = r[s + 2], d = r[(s + 3) % 4];
-          const std::array<Index, 4> tuples[4] = {{a, cc, b, u}, {a, cc, b, v}, {a, cc, d, u}, {a, cc, d, v}};
-          consider(scratch_cells.data(), 4, tuples, 4, Flip_kind::flip_44);
-        }
-      else if(scratch_cells.size() >= 5 && allow_edge_removal)
-      {
-        double old_min = 10;
-        for(Index k : scratch_cells)
-          old_min = std::min(old_min, ws.min_dihedral(k));
-        const double bar = std::max(old_min, best.kind == Flip_kind::none ? -1 : best.min_dihedral);
-        if(best_edge_removal(ws, u, v, scratch_cells, scratch_ring, bar, cand))
-          best = cand;
-      }
+      const std::size_t degree = scratch_cells.size();
+      if((degree == 3 && !allow_32) || (degree == 4 && !allow_44) || (degree >= 5 && !allow_edge_removal))
+        continue;
+      double old_min = 10;
+      for(Index k : scratch_cells)
+        old_min = std::min(old_min, ws.min_dihedral(k));
+      if(best_edge_removal(ws, u, v, scratch_cells, scratch_ring, best_min(), cand, old_min))
+        best = cand;
     }
+  if(best.kind == Flip_kind::flip_23)
+  {
+    best.max_edge_sd = 0;
+    for(int k = 0; k < 3; ++k)
+    {
+      const auto& u = best.new_cells[k];
+      best.max_edge_sd = std::max(best.max_edge_sd, tet_edge_sd(mesh.points[u[0]], mesh.points[u[1]],
+                                                                mesh.points[u[2]], mesh.points[u[3]]));
+    }
+  }
   return best;
 }
 

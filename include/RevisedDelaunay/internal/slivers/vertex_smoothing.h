@@ -64,79 +64,105 @@ struct Vertex_move_options
 };
 
 /*!
- * \brief Tries to move vertex `v` so that the worst min dihedral angle of its
- * star rises; applies the best accepted position. Returns true when `v` moved.
+ * A cell of a cone around a free apex (a vertex's star, or the cavity of a
+ * point to insert): its four vertices, the local index of the apex (whose
+ * entry is ignored: the trial position stands in for it), its min dihedral
+ * with the apex where it is now, and a key that orders ties.
+ */
+struct Cone_cell
+{
+  std::array<Index, 4> v;
+  int apex;
+  double quality;
+  Index key;
+};
+
+/*!
+ * The worst min dihedral of the cone's cells with the apex at `y`, or -1 if
+ * one of them is not positive (exact); a value at or under `bar` as soon as
+ * one cell is. Cells are compared by `min_dihedral_edge()`'s key, and only
+ * the worst gets its angle. With the cells worst first, a bad trial position
+ * usually fails on the first.
+ */
+template <class GT>
+double cone_worst(const Sliver_workspace_3<GT>& ws, const std::vector<Cone_cell>& cone, const qm::Vec3& y, double bar)
+{
+  using Point_3 = typename GT::Point_3;
+  const auto& mesh = ws.mesh();
+  const Point_3 p(y[0], y[1], y[2]);
+  const double bar_key = min_dihedral_key_of(bar);
+  Min_dihedral_edge worst;
+  worst.key = -2;
+  for(const Cone_cell& c : cone)
+  {
+    const Point_3* q[4];
+    for(int i = 0; i < 4; ++i)
+      q[i] = i == c.apex ? &p : &mesh.points[c.v[i]];
+    if(!ws.positive(*q[0], *q[1], *q[2], *q[3]))
+      return -1.0;
+    const Min_dihedral_edge m = min_dihedral_edge(*q[0], *q[1], *q[2], *q[3]);
+    if(m.key >= bar_key)
+      return std::min(bar, min_dihedral_angle(m));
+    if(m.key > worst.key)
+      worst = m;
+  }
+  return cone.empty() ? 10.0 : min_dihedral_angle(worst);
+}
+
+/*!
+ * \brief A better position for the apex of `cone` (now at `x`): the best of
+ * a few trial positions (the centroid of the cone's other vertices and half
+ * way to it, steps away from the worst cell's opposite face, steps up the
+ * gradient of the worst cells' angle, seeded random steps of decreasing
+ * size), each kept only if the cone stays positive. `cone` must be sorted
+ * worst first, with the cells' qualities at `x`. True with `y` and its
+ * worst angle `y_worst` when one beats the cone's worst by `min_gain`.
  * `rng` draws the perturbations (std::mt19937 output is fully specified, and
  * the directions are built from its raw output, so runs are reproducible).
  */
 template <class GT>
-bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_options& options, std::mt19937& rng,
-                    std::vector<Index>& star)
+bool improve_apex(const Sliver_workspace_3<GT>& ws, const std::vector<Cone_cell>& cone, const qm::Vec3& x,
+                  const Vertex_move_options& options, std::mt19937& rng, qm::Vec3& y, double& y_worst)
 {
   using Point_3 = typename GT::Point_3;
-  auto& mesh = ws.mesh();
-  vertex_star(ws, v, star);
-  if(star.empty())
+  const auto& mesh = ws.mesh();
+  if(cone.empty())
     return false;
+  const double old_worst = cone[0].quality;
 
-  // Worst cells first: a trial position usually fails on them, and the
-  // evaluation below stops at the first cell that is not better.
-  std::sort(star.begin(), star.end(), [&](Index a, Index b) {
-    return ws.min_dihedral(a) < ws.min_dihedral(b) || (ws.min_dihedral(a) == ws.min_dihedral(b) && a < b);
-  });
-  const double old_worst = ws.min_dihedral(star[0]);
-  const Index worst_cell = star[0];
-
-  const qm::Vec3 x = qm::to_vec3(mesh.points[v]);
-  // Neighbours of v and the shortest edge at v: the scale of the moves.
+  // The other vertices of the cone and the shortest edge at the apex: the
+  // scale of the moves.
   std::vector<Index> ring;
-  for(Index c : star)
-    for(Index w : mesh.cells[c])
-      if(w != v && std::find(ring.begin(), ring.end(), w) == ring.end())
-        ring.push_back(w);
+  ring.reserve(cone.size() + 8);
+  ws.new_vertex_visit();
+  for(const Cone_cell& c : cone)
+    for(int i = 0; i < 4; ++i)
+      if(i != c.apex && ws.first_vertex_visit(c.v[i]))
+        ring.push_back(c.v[i]);
   double shortest = std::numeric_limits<double>::infinity();
   qm::Vec3 centroid{0, 0, 0};
   for(Index w : ring)
   {
-    const qm::Vec3 y = qm::to_vec3(mesh.points[w]);
-    shortest = std::min(shortest, qm::norm(qm::sub(y, x)));
+    const qm::Vec3 z = qm::to_vec3(mesh.points[w]);
+    shortest = std::min(shortest, qm::norm(qm::sub(z, x)));
     for(int a = 0; a < 3; ++a)
-      centroid[a] += y[a] / double(ring.size());
+      centroid[a] += z[a] / double(ring.size());
   }
   if(!(shortest > 0))
     return false;
 
-  // Worst min dihedral of the star with v at y, or -1 if a cell is not
-  // positive; stops early once it cannot beat the current best.
-  auto evaluate = [&](const qm::Vec3& y, double bar) {
-    const Point_3 p(y[0], y[1], y[2]);
-    double worst = 10;
-    for(Index c : star)
-    {
-      std::array<Point_3, 4> q;
-      for(int i = 0; i < 4; ++i)
-        q[i] = mesh.cells[c][i] == v ? p : mesh.points[mesh.cells[c][i]];
-      if(!ws.positive(q[0], q[1], q[2], q[3]))
-        return -1.0;
-      worst = std::min(worst, tet_quality(q[0], q[1], q[2], q[3]).min_dihedral);
-      if(worst <= bar)
-        return worst;
-    }
-    return worst;
-  };
-
   std::vector<qm::Vec3> trials;
+  const Cone_cell& worst_cell = cone[0];
   if(options.smoothing)
   {
     trials.push_back(centroid);
     trials.push_back({(x[0] + centroid[0]) / 2, (x[1] + centroid[1]) / 2, (x[2] + centroid[2]) / 2});
-    // Away from the face opposite v in the worst cell: it thickens that cell.
-    const auto& t = mesh.cells[worst_cell];
-    const int iv = ws.index_in(worst_cell, v);
-    const qm::Vec3 a = qm::to_vec3(mesh.points[t[outward_facet[iv][0]]]);
-    const qm::Vec3 b = qm::to_vec3(mesh.points[t[outward_facet[iv][1]]]);
-    const qm::Vec3 c = qm::to_vec3(mesh.points[t[outward_facet[iv][2]]]);
-    qm::Vec3 n = qm::cross(qm::sub(b, a), qm::sub(c, a)); // points away from v
+    // Away from the face opposite the apex in the worst cell: it thickens that cell.
+    const int iv = worst_cell.apex;
+    const qm::Vec3 a = qm::to_vec3(mesh.points[worst_cell.v[outward_facet[iv][0]]]);
+    const qm::Vec3 b = qm::to_vec3(mesh.points[worst_cell.v[outward_facet[iv][1]]]);
+    const qm::Vec3 c = qm::to_vec3(mesh.points[worst_cell.v[outward_facet[iv][2]]]);
+    qm::Vec3 n = qm::cross(qm::sub(b, a), qm::sub(c, a)); // points away from the apex
     const double nn = qm::norm(n);
     if(nn > 0)
       for(double s : {0.3, 0.15, 0.06, 0.02, 0.005})
@@ -152,31 +178,26 @@ bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_optio
     // step lengths. Random directions rarely raise a max-min objective
     // held by several cells at once.
     const double delta = 1e-5 * shortest;
-    auto gradient = [&](Index c) {
+    auto gradient = [&](const Cone_cell& c) {
       std::array<Point_3, 4> q;
-      int iv = 0;
       for(int i = 0; i < 4; ++i)
-      {
-        q[i] = mesh.points[mesh.cells[c][i]];
-        if(mesh.cells[c][i] == v)
-          iv = i;
-      }
-      const double f0 = ws.min_dihedral(c);
+        if(i != c.apex)
+          q[i] = mesh.points[c.v[i]];
       qm::Vec3 g{0, 0, 0};
       for(int a = 0; a < 3; ++a)
       {
-        qm::Vec3 y = x;
-        y[a] += delta;
-        q[iv] = Point_3(y[0], y[1], y[2]);
-        g[a] = (tet_quality(q[0], q[1], q[2], q[3]).min_dihedral - f0) / delta;
+        qm::Vec3 z = x;
+        z[a] += delta;
+        q[c.apex] = Point_3(z[0], z[1], z[2]);
+        g[a] = (tet_min_dihedral(q[0], q[1], q[2], q[3]) - c.quality) / delta;
       }
       return g;
     };
     qm::Vec3 sum{0, 0, 0};
     std::array<qm::Vec3, 2> directions{gradient(worst_cell), qm::Vec3{0, 0, 0}};
-    for(std::size_t k = 0; k < star.size() && k < 6 && ws.min_dihedral(star[k]) < old_worst + 0.0175; ++k)
+    for(std::size_t k = 0; k < cone.size() && k < 6 && cone[k].quality < old_worst + 0.0175; ++k)
     {
-      const qm::Vec3 g = k == 0 ? directions[0] : gradient(star[k]);
+      const qm::Vec3 g = k == 0 ? directions[0] : gradient(cone[k]);
       const double gn = qm::norm(g);
       if(gn > 0)
         for(int a = 0; a < 3; ++a)
@@ -213,7 +234,7 @@ bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_optio
   int best_trial = -1;
   for(std::size_t k = 0; k < trials.size(); ++k)
   {
-    const double w = evaluate(trials[k], best);
+    const double w = cone_worst(ws, cone, trials[k], best);
     if(w > best)
     {
       best = w;
@@ -222,7 +243,41 @@ bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_optio
   }
   if(best_trial < 0)
     return false;
-  const qm::Vec3& y = trials[best_trial];
+  y = trials[best_trial];
+  y_worst = best;
+  return true;
+}
+
+/// Sorts a cone worst first, ties by key (deterministic).
+inline void sort_cone(std::vector<Cone_cell>& cone)
+{
+  std::sort(cone.begin(), cone.end(), [](const Cone_cell& a, const Cone_cell& b) {
+    return a.quality < b.quality || (a.quality == b.quality && a.key < b.key);
+  });
+}
+
+/*!
+ * \brief Tries to move vertex `v` so that the worst min dihedral angle of its
+ * star rises (`improve_apex()` on the star); applies the best accepted
+ * position. Returns true when `v` moved; `star` is its star.
+ */
+template <class GT>
+bool improve_vertex(Sliver_workspace_3<GT>& ws, Index v, const Vertex_move_options& options, std::mt19937& rng,
+                    std::vector<Index>& star, std::vector<Cone_cell>& cone)
+{
+  using Point_3 = typename GT::Point_3;
+  auto& mesh = ws.mesh();
+  vertex_star(ws, v, star);
+  if(star.empty())
+    return false;
+  cone.clear();
+  for(Index c : star)
+    cone.push_back(Cone_cell{mesh.cells[c], ws.index_in(c, v), ws.min_dihedral(c), c});
+  sort_cone(cone);
+  qm::Vec3 y;
+  double y_worst;
+  if(!improve_apex(ws, cone, qm::to_vec3(mesh.points[v]), options, rng, y, y_worst))
+    return false;
   ws.move_vertex(v, Point_3(y[0], y[1], y[2]), star);
   return true;
 }
