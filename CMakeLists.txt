@@ -49,6 +49,24 @@ if(RD_WITH_NIFTI)
 endif()
 target_compile_definitions(RevisedDelaunay INTERFACE CGAL_EIGEN3_ENABLED)
 
+# Independent work on every core (issue #14) through CGAL's TBB support
+# (Debian's libtbb-dev): CGAL_LINKED_WITH_TBB turns on the parallel loops of
+# the library and CGAL's own (self-intersection checks). Without TBB the same
+# code runs on one thread, with the same results.
+option(RD_WITH_TBB "Run independent work on several threads with TBB when it is found" ON)
+set(RD_HAS_TBB OFF)
+if(RD_WITH_TBB)
+  find_package(TBB QUIET)
+  include(CGAL_TBB_support)
+  if(TARGET CGAL::TBB_support)
+    target_link_libraries(RevisedDelaunay INTERFACE CGAL::TBB_support)
+    set(RD_HAS_TBB ON)
+    message(STATUS "TBB support: on")
+  else()
+    message(STATUS "TBB not found (apt install libtbb-dev): one thread")
+  endif()
+endif()
+
 # --- install and package config ---------------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

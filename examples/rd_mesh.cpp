@@ -14,6 +14,10 @@
 
 #include <CGAL/IO/OFF.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
 #include <array>
 #include <optional>
 #include <sstream>
@@ -62,6 +66,8 @@ const char* usage =
     "                         centroid cut alone, which does not keep every facet\n"
     "traditional Delaunay:\n"
     "  --drop-outside         drop the tets whose centroid is outside (default: keep the convex hull)\n"
+    "  --threads N            threads for the parallel parts (default: every core; the\n"
+    "                         results do not depend on it)\n"
     "  --quiet                no progress on stderr\n"
     "  --help                 this text\n";
 
@@ -76,6 +82,7 @@ struct Options
   bool repair = false;
   bool quiet = false;
   bool allow_missing_facets = false;
+  long threads = 0; // 0: every core
   Revised_delaunay_options revised;
   RevisedDelaunay::cli::Policy_choice policies;
   bool drop_outside = false;
@@ -104,6 +111,12 @@ Options parse(int argc, char** argv)
       o.repair = true;
     else if(a == "--quiet")
       o.quiet = true;
+    else if(a == "--threads")
+    {
+      o.threads = rd_cli::parse_int(a, value());
+      if(o.threads < 1 || o.threads > 1024)
+        throw Input_error(Input_error_kind::invalid_parameter, "--threads must be in [1, 1024]");
+    }
     else if(a == "--allow-missing-facets")
       o.allow_missing_facets = true;
     else if(a == "--surface")
@@ -271,6 +284,11 @@ int main(int argc, char** argv)
     if(o.algorithm == "all" && !o.output.empty())
       throw Input_error(Input_error_kind::invalid_parameter, "--output needs a single --algorithm, not 'all'");
 
+#ifdef CGAL_LINKED_WITH_TBB
+    std::optional<tbb::global_control> thread_limit;
+    if(o.threads > 0)
+      thread_limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+#endif
     rd_cli::Stderr_progress_visitor visitor;
     visitor.tool = "rd_mesh";
     visitor.quiet = o.quiet;

@@ -9,6 +9,9 @@
 #include "../examples/cli_report.h"
 
 #include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
 
 #include <gtest/gtest.h>
 
@@ -18,6 +21,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -565,6 +569,47 @@ TEST(Cost, HundredThousandTetsAndFemur)
   EXPECT_LT(q.hausdorff_sample_spacing / q.input_bbox_diagonal, 0.01);
   EXPECT_EQ(q.facet_preservation, 1.0);
   EXPECT_LE(q.hausdorff_distance, 1e-9);
+}
+
+// The parallel parts (Hausdorff sampling, the boundary's crossing pairs)
+// give the same figures on one thread as on all of them.
+TEST(Threads, SameFiguresOnOneThreadAndAll)
+{
+  Surface_mesh_3 femur;
+  ASSERT_TRUE(CGAL::IO::read_polygon_mesh(RD_DATA_DIR "/meshes/femur.off", femur));
+  const Mesh f = cone(femur, P(0.0, 0.0, 0.0));
+  Surface_mesh_3 bigger = femur; // a Hausdorff distance to measure
+  for(auto v : bigger.vertices())
+    bigger.point(v) = P(1.01 * femur.point(v).x(), 1.01 * femur.point(v).y(), 1.01 * femur.point(v).z());
+  // Small random triangles in a cube: hundreds of crossing pairs.
+  std::mt19937 rng(3);
+  auto coordinate = [&] { return double(rng()) / 4294967296.0; };
+  std::vector<P> points;
+  std::vector<std::array<Index, 3>> triangles;
+  for(Index t = 0; t < 20000; ++t)
+  {
+    const double x = coordinate(), y = coordinate(), z = coordinate();
+    for(int k = 0; k < 3; ++k)
+      points.emplace_back(x + 0.03 * coordinate(), y + 0.03 * coordinate(), z + 0.03 * coordinate());
+    triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+  }
+  const Quality_report all = compute_quality_3(f, &bigger);
+  const auto pairs_all = internal::crossing_triangle_pairs<K>(points, triangles);
+  Quality_report one;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs_one;
+  {
+#ifdef CGAL_LINKED_WITH_TBB
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+#endif
+    one = compute_quality_3(f, &bigger);
+    pairs_one = internal::crossing_triangle_pairs<K>(points, triangles);
+  }
+  EXPECT_GT(pairs_all.size(), 500u);
+  EXPECT_EQ(pairs_all, pairs_one);
+  EXPECT_TRUE(std::is_sorted(pairs_all.begin(), pairs_all.end()));
+  EXPECT_GT(all.hausdorff_distance, 0);
+  EXPECT_EQ(all.hausdorff_distance, one.hausdorff_distance); // bit for bit
+  EXPECT_EQ(all.validity.boundary_self_intersections, one.validity.boundary_self_intersections);
 }
 
 // ---------------------------------------------------------------------------

@@ -283,7 +283,9 @@ void check_self_intersections(const TriangleMesh& tm, const std::vector<std::siz
 {
   using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
   std::vector<std::pair<face_descriptor, face_descriptor>> pairs;
-  CGAL::Polygon_mesh_processing::self_intersections(tm, std::back_inserter(pairs));
+  // On every core with TBB; the pairs are sorted below, so the message does
+  // not depend on the number of threads.
+  CGAL::Polygon_mesh_processing::self_intersections<CGAL::Parallel_if_available_tag>(tm, std::back_inserter(pairs));
   if(pairs.empty())
     return;
 

@@ -15,6 +15,10 @@
 #include <limits>
 #include <utility>
 #include <vector>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#endif
 
 namespace RevisedDelaunay {
 namespace internal {
@@ -198,13 +202,25 @@ inline double one_sided(const std::vector<Hausdorff_kernel::Point_3>& samples,
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Hausdorff_kernel, Primitive>>;
   Tree tree(proper.cbegin(), proper.cend());
   tree.accelerate_distance_queries();
-  double d2 = 0;
   // No hint from the previous sample: the samples come in coordinate order,
   // so consecutive ones are often far apart, and a far hint makes the
   // traversal slower (30x on the liver) than the tree's own nearest-point
-  // hint (accelerate_distance_queries).
-  for(const auto& p : samples)
-    d2 = std::max(d2, CGAL::to_double(CGAL::squared_distance(p, tree.closest_point(p))));
+  // hint (accelerate_distance_queries). The queries are independent reads
+  // of the built tree, and a maximum does not depend on the order: the
+  // same value on any number of threads.
+  auto farthest = [&](std::size_t begin, std::size_t end, double d2) {
+    for(std::size_t k = begin; k < end; ++k)
+      d2 = std::max(d2, CGAL::to_double(CGAL::squared_distance(samples[k], tree.closest_point(samples[k]))));
+    return d2;
+  };
+#ifdef CGAL_LINKED_WITH_TBB
+  const double d2 = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, samples.size(), 256), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& r, double d) { return farthest(r.begin(), r.end(), d); },
+      [](double a, double b) { return std::max(a, b); });
+#else
+  const double d2 = farthest(0, samples.size(), 0.0);
+#endif
   return std::sqrt(d2);
 }
 

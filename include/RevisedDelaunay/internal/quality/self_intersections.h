@@ -6,8 +6,11 @@
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 
 #include <CGAL/box_intersection_d.h>
+#include <CGAL/tags.h>
 
+#include <algorithm>
 #include <array>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -40,6 +43,7 @@ std::vector<std::pair<std::size_t, std::size_t>> crossing_triangle_pairs(const s
   const auto coplanar = gt.coplanar_3_object();
   const auto coplanar_orientation = gt.coplanar_orientation_3_object();
   std::vector<std::pair<std::size_t, std::size_t>> out;
+  std::mutex found;
   auto test = [&](const Box& bx, const Box& by) {
     const auto& a = triangles[bx.handle()];
     const auto& b = triangles[by.handle()];
@@ -77,9 +81,15 @@ std::vector<std::pair<std::size_t, std::size_t>> crossing_triangle_pairs(const s
       hit = coplanar(P[p], P[q], P[r], P[s]) && coplanar_orientation(P[p], P[q], P[r], P[s]) == CGAL::POSITIVE;
     }
     if(hit)
-      out.emplace_back(bx.handle(), by.handle());
+    {
+      const std::lock_guard<std::mutex> lock(found);
+      out.emplace_back(std::min(bx.handle(), by.handle()), std::max(bx.handle(), by.handle()));
+    }
   };
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
+  // On every core with TBB; the pairs are sorted, so the answer is the same
+  // whatever the number of threads (hits are rare: the lock costs nothing).
+  CGAL::box_self_intersection_d<CGAL::Parallel_if_available_tag>(boxes.begin(), boxes.end(), test);
+  std::sort(out.begin(), out.end());
   return out;
 }
 
