@@ -88,6 +88,7 @@ struct Sliver_elimination_report
 };
 
 namespace internal {
+
 template <class GT, class Visitor>
 class Sliver_eliminator_3
 {
