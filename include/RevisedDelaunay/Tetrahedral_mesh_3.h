@@ -110,12 +110,6 @@ public:
    */
   std::size_t update_adjacency()
   {
-    std::unordered_map<Key, Index, Key_hash> tags;
-    tags.reserve(boundary.size());
-    for(const Boundary_facet& f : boundary)
-      if(f.input_facet != no_index)
-        tags.emplace(sorted(f.vertices), f.input_facet);
-
     neighbors.assign(cells.size(), Cell{no_index, no_index, no_index, no_index});
     // open[key] = (cell, local facet) waiting for its twin
     std::unordered_map<Key, std::pair<Index, int>, Key_hash> open;
@@ -140,7 +134,22 @@ public:
         neighbors[it->second.first][it->second.second] = c;
         it->second.first = no_index; // matched
       }
+    rebuild_boundary();
+    return non_conforming;
+  }
 
+  /*!
+   * Rebuilds `boundary` from `neighbors` (every facet without a neighbour,
+   * in cell order). Input facet tags of the previous `boundary` survive
+   * when the same vertex triple is still on the boundary.
+   */
+  void rebuild_boundary()
+  {
+    std::unordered_map<Key, Index, Key_hash> tags;
+    tags.reserve(boundary.size());
+    for(const Boundary_facet& f : boundary)
+      if(f.input_facet != no_index)
+        tags.emplace(sorted(f.vertices), f.input_facet);
     boundary.clear();
     for(Index c = 0; c < cells.size(); ++c)
       for(int i = 0; i < 4; ++i)
@@ -155,7 +164,6 @@ public:
           f.input_facet = (t == tags.end()) ? no_index : t->second;
           boundary.push_back(f);
         }
-    return non_conforming;
   }
 
   /// Volume of cell `c` (positive for a positively oriented cell).

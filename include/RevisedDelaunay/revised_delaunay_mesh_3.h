@@ -569,24 +569,14 @@ private:
       // to a cell left out becoming boundary, rather than hash every facet
       // again. Same neighbours and boundary order as update_adjacency().
       m_mesh.neighbors.assign(m_mesh.cells.size(), {no_index, no_index, no_index, no_index});
-      m_mesh.boundary.clear();
       for(Index c = 0; c < n; ++c)
         if(cell_id[c] != no_index)
           for(int i = 0; i < 4; ++i)
           {
             const Index nb = m_work.neighbors[c][i];
-            const Index k = cell_id[c];
-            m_mesh.neighbors[k][i] = nb == no_index ? no_index : cell_id[nb];
-            if(m_mesh.neighbors[k][i] != no_index)
-              continue;
-            Boundary_facet f;
-            for(int j = 0; j < 3; ++j)
-              f.vertices[j] = m_mesh.cells[k][outward_facet[i][j]];
-            f.cell = k;
-            f.local_facet = i;
-            f.input_facet = no_index;
-            m_mesh.boundary.push_back(f);
+            m_mesh.neighbors[cell_id[c]][i] = nb == no_index ? no_index : cell_id[nb];
           }
+      m_mesh.rebuild_boundary();
     }
     else
       m_mesh.update_adjacency();

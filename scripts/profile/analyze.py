@@ -227,18 +227,16 @@ def table(frs, title, top):
                 seenl.add(loc)
                 incl_line[loc + '  ' + fn] += 1
     P('=== %s: %d samples (%.1f%% of total) ===' % (title, n, 100.0 * n / total))
-    P('-- top %d by self (%% of total | %% of stage); STL and vector helpers merged into the caller, CGAL at its entry' % top)
-    for fn, c in self_fn.most_common(top):
-        P('  %6.2f%% %6.2f%%  %s' % (100.0 * c / total, 100.0 * c / n, fn))
-    P('-- top %d by inclusive (%% of total | %% of stage)' % top)
-    for fn, c in incl_fn.most_common(top + 12):
-        P('  %6.2f%% %6.2f%%  %s' % (100.0 * c / total, 100.0 * c / n, fn))
-    P('-- top %d project source lines by self (STL/CGAL/libm time charged to the calling project line)' % top)
-    for fl, c in self_line.most_common(top):
-        P('  %6.2f%% %6.2f%%  %s' % (100.0 * c / total, 100.0 * c / n, fl))
-    P('-- top %d project source lines by inclusive' % top)
-    for fl, c in incl_line.most_common(top + 10):
-        P('  %6.2f%% %6.2f%%  %s' % (100.0 * c / total, 100.0 * c / n, fl))
+    def table(heading, counter, rows):
+        P(heading)
+        for what, c in counter.most_common(rows):
+            P('  %6.2f%% %6.2f%%  %s' % (100.0 * c / total, 100.0 * c / n, what))
+    table('-- top %d by self (%% of total | %% of stage); STL and vector helpers merged into the caller, CGAL at its entry' % top,
+          self_fn, top)
+    table('-- top %d by inclusive (%% of total | %% of stage)' % top, incl_fn, top + 12)
+    table('-- top %d project source lines by self (STL/CGAL/libm time charged to the calling project line)' % top,
+          self_line, top)
+    table('-- top %d project source lines by inclusive' % top, incl_line, top + 10)
     P('')
 
 

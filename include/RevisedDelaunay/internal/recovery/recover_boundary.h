@@ -67,13 +67,11 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   // facet that is there is there. After that only what is still missing
   // is looked at again: recovered edges and facets are never removed, and
   // the scan at the end checks every facet once more.
-  auto full_scan = [&]() {
-    std::vector<Triple> keys;
-    keys.reserve(facets.size());
-    for(const Triple& t : facets)
-      keys.push_back(sorted_triple(t[0], t[1], t[2]));
-    return missing_facets(m, keys);
-  };
+  std::vector<Triple> keys;
+  keys.reserve(facets.size());
+  for(const Triple& t : facets)
+    keys.push_back(sorted_triple(t[0], t[1], t[2]));
+  auto full_scan = [&]() { return missing_facets(m, keys); };
   std::vector<Index> open_facets = full_scan();
   std::vector<std::array<Index, 2>> open_edges;
   {

@@ -22,7 +22,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -408,30 +407,7 @@ public:
           n = new_id[n];
     if(!m_removed.empty())
       drop_removed_vertices();
-
-    std::unordered_map<std::array<Index, 3>, Index, Vertex_triple_hash> tags;
-    tags.reserve(m_mesh.boundary.size());
-    for(const Boundary_facet& f : m_mesh.boundary)
-      if(f.input_facet != no_index)
-      {
-        std::array<Index, 3> k = f.vertices;
-        std::sort(k.begin(), k.end());
-        tags.emplace(k, f.input_facet);
-      }
-    m_mesh.boundary.clear();
-    for(Index c = 0; c < w; ++c)
-      for(int i = 0; i < 4; ++i)
-        if(m_mesh.neighbors[c][i] == no_index)
-        {
-          Boundary_facet f;
-          for(int j = 0; j < 3; ++j)
-            f.vertices[j] = m_mesh.cells[c][outward_facet[i][j]];
-          f.cell = c;
-          f.local_facet = i;
-          const auto t = tags.find(m_mesh.facet_key(c, i));
-          f.input_facet = t == tags.end() ? no_index : t->second;
-          m_mesh.boundary.push_back(f);
-        }
+    m_mesh.rebuild_boundary();
   }
 
 private:
