@@ -49,6 +49,15 @@ if(RD_WITH_NIFTI)
 endif()
 target_compile_definitions(RevisedDelaunay INTERFACE CGAL_EIGEN3_ENABLED)
 
+# Simulation fitness (compute_simulation_fitness_3.h): Spectra's sparse
+# eigensolvers (Debian's libspectra-dev, header-only, on Eigen).
+find_package(spectra 1.0 CONFIG REQUIRED)
+target_link_libraries(RevisedDelaunay INTERFACE Spectra::Spectra)
+# Compressed VTU input (read_mesh.h): zlib, which CGAL's ImageIO needs too.
+find_package(ZLIB REQUIRED)
+target_link_libraries(RevisedDelaunay INTERFACE ZLIB::ZLIB)
+target_compile_definitions(RevisedDelaunay INTERFACE REVISED_DELAUNAY_HAS_ZLIB=1)
+
 # Independent work on every core (issue #14) through CGAL's TBB support
 # (Debian's libtbb-dev): CGAL_LINKED_WITH_TBB turns on the parallel loops of
 # the library and CGAL's own (self-intersection checks). Without TBB the same

@@ -5,8 +5,10 @@
 #include "baselines.h"
 #include "cli_common.h"
 #include "cli_report.h"
+#include "cli_simulation.h"
 
 #include <RevisedDelaunay/compute_quality_3.h>
+#include <RevisedDelaunay/compute_simulation_fitness_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
@@ -42,6 +44,9 @@ const char* usage =
     "  --time-limit S         kill an external mesher after S seconds (default: 600)\n"
     "  --match-tets on|off    rescale Mesh_3's sizes until its tet count is within 10% of the\n"
     "                         revised mesher's (default: on; off: the size mapping alone)\n"
+    "  --simulation on|off    the simulation rows (rd_simulate's critical time step, CG iterations and\n"
+    "                         the tets a mass-spring push inverts; default: on)\n"
+    "  --unit mm|cm|m         the unit of the coordinates for the simulation rows (default: m)\n"
     "  --quiet                no progress on stderr\n"
     "  --help                 this text\n"
     "Columns: space, revised, traditional (this library), Mesh_3 (CGAL make_mesh_3, sizes from h and\n"
@@ -58,6 +63,8 @@ struct Options
   std::string gmsh;
   double time_limit = 600;
   bool match_tets = true;
+  bool simulation = true;
+  Length_unit unit = Length_unit::metre;
   bool quiet = false;
 };
 
@@ -88,6 +95,15 @@ Options parse(int argc, char** argv)
         throw rd_cli::Usage_error("--match-tets expects on or off, got '" + v + "'");
       o.match_tets = (v == "on");
     }
+    else if(a == "--simulation")
+    {
+      const std::string v = value();
+      if(v != "on" && v != "off")
+        throw rd_cli::Usage_error("--simulation expects on or off, got '" + v + "'");
+      o.simulation = (v == "on");
+    }
+    else if(a == "--unit")
+      o.unit = rd_cli::parse_unit(value());
     else if(a == "--quiet")
       o.quiet = true;
     else if(!a.empty() && a[0] == '-')
@@ -110,15 +126,38 @@ struct Column
   Quality_report quality;
   double seconds = Quality_report::unavailable;
   std::string command;
+  bool has_fitness = false;
+  Simulation_fitness fitness;
+  std::string fitness_error; // why there is no fitness, when there is none
 };
 
+// The quality report, then (for a valid mesh) the simulation fitness with
+// rd_simulate's defaults.
 template <class GT>
-void measure(Column& col, const Tetrahedral_mesh_3<GT>& mesh, const Surface_mesh_3& surface)
+void measure(Column& col, const Tetrahedral_mesh_3<GT>& mesh, const Surface_mesh_3& surface, const Options& o)
 {
   col.quality = compute_quality_3(mesh, &surface);
   col.has_report = true;
   if(!col.quality.validity.is_valid())
+  {
     col.status = "invalid: " + cli::describe_invalid(col.quality.validity);
+    col.fitness_error = "invalid mesh";
+    return;
+  }
+  if(!o.simulation)
+    return;
+  try
+  {
+    Simulation_fitness_options so;
+    so.unit = o.unit;
+    so.condition_number = false;
+    col.fitness = compute_simulation_fitness_3(mesh, Soft_tissue_material(), so);
+    col.has_fitness = true;
+  }
+  catch(const std::exception& e)
+  {
+    col.fitness_error = e.what();
+  }
 }
 
 // The library's meshers, as `rd_mesh --algorithm all` runs them (defaults,
@@ -153,7 +192,7 @@ Column run_own(const std::string& name, const Surface_mesh_3& surface, const Opt
       col.status = "failed: cancelled";
       return col;
     }
-    measure(col, result.mesh, surface);
+    measure(col, result.mesh, surface, o);
     // A mesh that lost what its mesher promises is shown, marked failed.
     if(result.status == Mesh_status::failed)
       col.status = "failed: " + result.failure;
@@ -165,7 +204,8 @@ Column run_own(const std::string& name, const Surface_mesh_3& surface, const Opt
   return col;
 }
 
-Column from_baseline(const std::string& name, bl::Baseline_result r, const Surface_mesh_3& surface)
+Column from_baseline(const std::string& name, bl::Baseline_result r, const Surface_mesh_3& surface,
+                     const Options& o)
 {
   Column col;
   col.name = name;
@@ -178,7 +218,7 @@ Column from_baseline(const std::string& name, bl::Baseline_result r, const Surfa
   }
   try
   {
-    measure(col, r.mesh, surface);
+    measure(col, r.mesh, surface, o);
   }
   catch(const std::exception& e)
   {
@@ -255,6 +295,26 @@ const std::vector<Row>& rows()
     field("boundary", "hausdorff_distance");
     field("boundary", "hausdorff_over_diagonal");
     field("volume", "volume_error");
+    // Simulation fitness (compute_simulation_fitness_3.h, doc/simulation.md).
+    auto fitness = [&r](const char* label, const char* key, std::function<double(const Simulation_fitness&)> get,
+                        bool integer) {
+      r.push_back({label, std::string("simulation.") + key,
+                   [get, integer](const Column& c) {
+                     if(!c.has_fitness)
+                       return c.fitness_error.empty() ? std::string("—") : "n/a: " + c.fitness_error;
+                     const double v = get(c.fitness);
+                     return integer ? std::to_string(static_cast<long long>(v)) : rd_cli::figure(v, 3);
+                   },
+                   [get](const Column& c) { return c.has_fitness ? csv_number(get(c.fitness)) : std::string(); }});
+    };
+    fitness("critical time step [s]", "critical_time_step",
+            [](const Simulation_fitness& f) { return f.critical_time_step; }, false);
+    fitness("smallest element step [s]", "min_element_time_step",
+            [](const Simulation_fitness& f) { return f.min_element_time_step; }, false);
+    fitness("CG iterations", "cg_iterations", [](const Simulation_fitness& f) { return double(f.cg_iterations); },
+            true);
+    fitness("tets inverted by the push", "inverted_tets",
+            [](const Simulation_fitness& f) { return double(f.inverted_tets.size()); }, true);
     return r;
   }();
   return list;
@@ -372,7 +432,7 @@ int main(int argc, char** argv)
       const std::string stem = std::filesystem::path(input).filename().string() + ": ";
       auto peer = [&](const std::string& name, const std::function<bl::Baseline_result()>& run) {
         progress(stem + name + " ...");
-        columns.push_back(from_baseline(name, run(), surface));
+        columns.push_back(from_baseline(name, run(), surface, o));
         progress(stem + name + ": " + columns.back().status + ", " +
                  cli::detail::table_text(cli::Quality_field::real, columns.back().seconds) + " s");
       };

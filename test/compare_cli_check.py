@@ -12,12 +12,15 @@ ROWS = ["status", "output points", "output tets", "time [s]", "slivers: edge SD/
         "slivers: min dihedral < 5 deg", "slivers: min dihedral < 10 deg", "interior tets",
         "input vertices preserved", "input vertices preserved [%]", "input facets preserved",
         "input facets preserved [%]", "min dihedral [deg]", "min radius ratio (3r/R)", "mean radius ratio",
-        "Hausdorff distance", "Hausdorff / bbox diagonal", "volume error [%]"]
+        "Hausdorff distance", "Hausdorff / bbox diagonal", "volume error [%]", "critical time step [s]",
+        "smallest element step [s]", "CG iterations", "tets inverted by the push"]
 CSV_KEYS = ["input", "granularity", "mesher", "status", "mesh.output_points", "mesh.output_tets", "time.seconds",
             "slivers.edge_sd", "slivers.min_dihedral_below_5", "slivers.min_dihedral_below_10", "mesh.interior_tets",
             "boundary.input_vertices_preserved", "boundary.vertex_preservation", "boundary.input_facets_preserved",
             "boundary.facet_preservation", "dihedral.min_deg", "shape.min_radius_ratio", "shape.mean_radius_ratio",
-            "boundary.hausdorff_distance", "boundary.hausdorff_over_diagonal", "volume.volume_error", "command"]
+            "boundary.hausdorff_distance", "boundary.hausdorff_over_diagonal", "volume.volume_error",
+            "simulation.critical_time_step", "simulation.min_element_time_step", "simulation.cg_iterations",
+            "simulation.inverted_tets", "command"]
 
 
 def fail(why):
@@ -84,6 +87,12 @@ def main():
                 float(v)  # a number
         if int(table["output tets"][col]) <= 0:
             fail("%s: no tets" % col)
+        # The element eigenvalue theorem: no element's own step is above the global one.
+        step, element = table["critical time step [s]"][col], table["smallest element step [s]"][col]
+        if step == "n/a" or element == "n/a" or float(element) > float(step) * 1.001:
+            fail("%s: critical step %s, smallest element step %s" % (col, step, element))
+        if int(table["CG iterations"][col]) <= 0:
+            fail("%s: no CG iterations" % col)
     if peers_installed:
         # -pY and Gmsh keep the surface: every input facet is a boundary facet
         # (also checks that their output was read back exactly).

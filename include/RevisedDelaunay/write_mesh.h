@@ -183,6 +183,13 @@ void write_medit(const std::string& path, const Tetrahedral_mesh_3<GT>& mesh)
   });
 }
 
+/// A named value per cell, for `write_vtu()` (e.g. each tet's own critical time step).
+struct Cell_field
+{
+  std::string name;
+  std::vector<double> values;
+};
+
 /*!
  * \brief Writes `mesh` as an ASCII VTK XML UnstructuredGrid (`.vtu`) for
  * ParaView.
@@ -192,14 +199,19 @@ void write_medit(const std::string& path, const Tetrahedral_mesh_3<GT>& mesh)
  * - point data `input_vertex` (Int64): the input surface vertex a vertex is,
  *   or -1;
  * - cell data `boundary_facets` (Int32): how many facets of the tet lie on
- *   the boundary (0 to 4); tets with 2 or more are worth a look.
+ *   the boundary (0 to 4); tets with 2 or more are worth a look;
+ * - the `fields` (Float64), one value per tet each.
  *
  * Throws `Output_error` (the file is then absent).
  */
 template <class GT>
-void write_vtu(const std::string& path, const Tetrahedral_mesh_3<GT>& mesh)
+void write_vtu(const std::string& path, const Tetrahedral_mesh_3<GT>& mesh, const std::vector<Cell_field>& fields = {})
 {
   internal::check_mesh_for_output(mesh, path);
+  for(const Cell_field& f : fields)
+    if(f.values.size() != mesh.cells.size())
+      throw Output_error(path + ": cell field '" + f.name + "' has " + std::to_string(f.values.size()) +
+                         " values for " + std::to_string(mesh.cells.size()) + " tets");
   std::vector<int> boundary_count(mesh.cells.size(), 0);
   for(const Boundary_facet& f : mesh.boundary)
     if(f.cell < boundary_count.size())
@@ -222,7 +234,18 @@ void write_vtu(const std::string& path, const Tetrahedral_mesh_3<GT>& mesh)
           "        <DataArray type=\"Int32\" Name=\"boundary_facets\" format=\"ascii\">\n";
     for(std::size_t c = 0; c < m; ++c)
       os << boundary_count[c] << '\n';
-    os << "        </DataArray>\n      </CellData>\n";
+    os << "        </DataArray>\n";
+    for(const Cell_field& f : fields)
+    {
+      os << "        <DataArray type=\"Float64\" Name=\"" << f.name << "\" format=\"ascii\">\n";
+      for(double v : f.values)
+      {
+        internal::write_double(os, v);
+        os << '\n';
+      }
+      os << "        </DataArray>\n";
+    }
+    os << "      </CellData>\n";
     os << "      <Points>\n"
           "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
           "format=\"ascii\">\n";

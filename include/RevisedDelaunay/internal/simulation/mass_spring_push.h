@@ -1,0 +1,267 @@
+// The mass-spring push of the paper's Fig. 11: a boundary vertex pressed
+// inward, held while the rest relaxes, released, relaxed again; the tets
+// left inverted are the ones a spring model cannot bring back.
+#ifndef REVISED_DELAUNAY_INTERNAL_SIMULATION_MASS_SPRING_PUSH_H
+#define REVISED_DELAUNAY_INTERNAL_SIMULATION_MASS_SPRING_PUSH_H
+
+#include <RevisedDelaunay/Tetrahedral_mesh_3.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <Eigen/Dense>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace RevisedDelaunay {
+namespace internal {
+namespace simulation {
+
+/// One vertex's springs: its neighbours and each spring's rest length.
+struct Spring_graph
+{
+  std::vector<std::size_t> start; // CSR over vertices
+  std::vector<Index> neighbor;
+  std::vector<double> rest_length;
+  std::vector<std::vector<Index>> cells_of; // the tets around each vertex
+};
+
+inline Spring_graph make_spring_graph(const std::vector<Eigen::Vector3d>& x,
+                                      const std::vector<std::array<Index, 4>>& cells)
+{
+  Spring_graph g;
+  std::vector<std::vector<Index>> adjacent(x.size());
+  g.cells_of.assign(x.size(), {});
+  for(Index c = 0; c < cells.size(); ++c)
+    for(int a = 0; a < 4; ++a)
+    {
+      g.cells_of[cells[c][a]].push_back(c);
+      for(int b = 0; b < 4; ++b)
+        if(a != b)
+          adjacent[cells[c][a]].push_back(cells[c][b]);
+    }
+  g.start.assign(x.size() + 1, 0);
+  for(std::size_t v = 0; v < x.size(); ++v)
+  {
+    std::sort(adjacent[v].begin(), adjacent[v].end());
+    adjacent[v].erase(std::unique(adjacent[v].begin(), adjacent[v].end()), adjacent[v].end());
+    g.start[v + 1] = g.start[v] + adjacent[v].size();
+    for(Index u : adjacent[v])
+    {
+      g.neighbor.push_back(u);
+      g.rest_length.push_back((x[u] - x[v]).norm());
+    }
+  }
+  return g;
+}
+
+/// What one push did.
+struct Push_outcome
+{
+  Index vertex = no_index;
+  double depth = 0;                 // metres
+  bool converged = true;            // both relaxations reached rest
+  std::size_t steps = 0;            // time steps of both phases
+  std::vector<Index> inverted;      // tets left inverted, sorted
+};
+
+/// Parameters of the push (see Mass_spring_options in compute_simulation_fitness_3.h).
+struct Push_parameters
+{
+  double young_modulus;
+  double depth_fraction;
+  int rings;
+  double damping;
+  std::size_t max_steps;
+  double rest_tolerance;
+};
+
+/*!
+ * Pushes boundary vertex `p` inward along `inward` (unit). Springs on every
+ * edge with stiffness E * rest length; lumped masses; semi-implicit Euler,
+ * v <- (1 - damping) v + dt F / m, x <- x + dt v. Only the vertices within
+ * `rings` edge rings of `p` move: the push is local, and the outer ring held
+ * at rest stands for the rest of the body. A phase ends at rest (every
+ * step's move and acceleration below `rest_tolerance` times the region's
+ * shortest spring) or after `max_steps` steps (then `converged` is false).
+ */
+inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const std::vector<Eigen::Vector3d>& rest,
+                                const std::vector<double>& mass, const Spring_graph& g,
+                                const std::vector<std::array<Index, 4>>& cells, const Push_parameters& prm)
+{
+  Push_outcome out;
+  out.vertex = p;
+  // The moving region, by rings.
+  std::vector<Index> region{p};
+  std::vector<Index> local; // vertex -> its slot in the region, sorted lookup
+  {
+    std::vector<Index> frontier{p};
+    for(int r = 0; r < prm.rings; ++r)
+    {
+      std::vector<Index> next;
+      for(Index v : frontier)
+        for(std::size_t k = g.start[v]; k < g.start[v + 1]; ++k)
+          next.push_back(g.neighbor[k]);
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      std::vector<Index> sorted_region = region;
+      std::sort(sorted_region.begin(), sorted_region.end());
+      frontier.clear();
+      for(Index v : next)
+        if(!std::binary_search(sorted_region.begin(), sorted_region.end(), v))
+          frontier.push_back(v);
+      region.insert(region.end(), frontier.begin(), frontier.end());
+    }
+  }
+  std::vector<Index> sorted_region = region;
+  std::sort(sorted_region.begin(), sorted_region.end());
+  auto slot_of = [&](Index v) -> std::ptrdiff_t {
+    auto it = std::lower_bound(sorted_region.begin(), sorted_region.end(), v);
+    return (it != sorted_region.end() && *it == v) ? it - sorted_region.begin() : -1;
+  };
+  const std::size_t n = sorted_region.size();
+  std::vector<Eigen::Vector3d> x(n), v(n, Eigen::Vector3d::Zero());
+  for(std::size_t i = 0; i < n; ++i)
+    x[i] = rest[sorted_region[i]];
+  // Springs of each moving vertex: to another moving one (its slot) or to a
+  // held one (its rest position).
+  struct Spring
+  {
+    std::ptrdiff_t other;
+    Eigen::Vector3d held;
+    double rest, k;
+  };
+  std::vector<std::vector<Spring>> springs(n);
+  double shortest = std::numeric_limits<double>::infinity(), pushed_shortest = shortest;
+  std::vector<double> omega2(n, 0);
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const Index vi = sorted_region[i];
+    for(std::size_t k = g.start[vi]; k < g.start[vi + 1]; ++k)
+    {
+      const Index u = g.neighbor[k];
+      const double l = g.rest_length[k];
+      const std::ptrdiff_t s = slot_of(u);
+      springs[i].push_back(Spring{s, rest[u], l, prm.young_modulus * l});
+      shortest = std::min(shortest, l);
+      if(vi == p)
+        pushed_shortest = std::min(pushed_shortest, l);
+      omega2[i] += 2 * prm.young_modulus * l / mass[vi];
+    }
+  }
+  // Gershgorin's bound on the largest squared frequency, halved for the
+  // geometric stiffness of stretched springs.
+  const double dt = 0.5 * 2 / std::sqrt(*std::max_element(omega2.begin(), omega2.end()));
+  out.depth = prm.depth_fraction * pushed_shortest;
+  const std::ptrdiff_t ps = slot_of(p);
+  const double limit = prm.rest_tolerance * shortest;
+
+  auto relax = [&](bool hold) {
+    std::vector<Eigen::Vector3d> f(n);
+    for(std::size_t step = 0; step < prm.max_steps; ++step)
+    {
+      double largest = 0;
+      for(std::size_t i = 0; i < n; ++i)
+      {
+        Eigen::Vector3d force = Eigen::Vector3d::Zero();
+        for(const Spring& s : springs[i])
+        {
+          const Eigen::Vector3d d = (s.other >= 0 ? x[std::size_t(s.other)] : s.held) - x[i];
+          const double len = d.norm();
+          if(len > 0)
+            force += s.k * (len - s.rest) / len * d;
+        }
+        f[i] = force / mass[sorted_region[i]];
+      }
+      for(std::size_t i = 0; i < n; ++i)
+      {
+        if(hold && std::ptrdiff_t(i) == ps)
+          continue;
+        v[i] = (1 - prm.damping) * v[i] + dt * f[i];
+        const Eigen::Vector3d move = dt * v[i];
+        x[i] += move;
+        largest = std::max({largest, move.norm(), dt * dt * f[i].norm()});
+      }
+      ++out.steps;
+      if(step >= 8 && largest < limit)
+        return true;
+    }
+    return false;
+  };
+
+  x[std::size_t(ps)] = rest[p] + out.depth * inward;
+  out.converged = relax(true);
+  v[std::size_t(ps)].setZero();
+  out.converged = relax(false) && out.converged;
+
+  // The tets of the region left inverted (exact orientation of the doubles).
+  const auto orientation = CGAL::Epick().orientation_3_object();
+  std::vector<Index> touched;
+  for(Index vi : sorted_region)
+    touched.insert(touched.end(), g.cells_of[vi].begin(), g.cells_of[vi].end());
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  auto position = [&](Index w) {
+    const std::ptrdiff_t s = slot_of(w);
+    const Eigen::Vector3d& q = s >= 0 ? x[std::size_t(s)] : rest[w];
+    return CGAL::Epick::Point_3(q.x(), q.y(), q.z());
+  };
+  for(Index c : touched)
+    if(orientation(position(cells[c][0]), position(cells[c][1]), position(cells[c][2]), position(cells[c][3])) !=
+       CGAL::POSITIVE)
+      out.inverted.push_back(c);
+  return out;
+}
+
+/// `count` indices out of `n`, drawn without replacement with a fixed
+/// generator (the same on every platform: no std::shuffle), sorted.
+inline std::vector<std::size_t> draw_indices(std::size_t n, std::size_t count, std::uint32_t seed)
+{
+  std::vector<std::size_t> all(n);
+  for(std::size_t i = 0; i < n; ++i)
+    all[i] = i;
+  if(count >= n)
+    return all;
+  std::mt19937 rng(seed);
+  for(std::size_t i = 0; i < count; ++i)
+  {
+    const std::size_t j = i + std::size_t(rng() % std::uint32_t(n - i));
+    std::swap(all[i], all[j]);
+  }
+  all.resize(count);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+/// Every push, run independently (on all cores when TBB is there; the
+/// outcomes do not depend on the thread count).
+template <class Push>
+std::vector<Push_outcome> run_pushes(std::size_t count, const Push& push)
+{
+  std::vector<Push_outcome> out(count);
+#ifdef CGAL_LINKED_WITH_TBB
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count), [&](const tbb::blocked_range<std::size_t>& r) {
+    for(std::size_t i = r.begin(); i != r.end(); ++i)
+      out[i] = push(i);
+  });
+#else
+  for(std::size_t i = 0; i < count; ++i)
+    out[i] = push(i);
+#endif
+  return out;
+}
+
+} // namespace simulation
+} // namespace internal
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_INTERNAL_SIMULATION_MASS_SPRING_PUSH_H
