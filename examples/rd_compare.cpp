@@ -131,19 +131,17 @@ struct Column
   std::string fitness_error; // why there is no fitness, when there is none
 };
 
-// The quality report, then (for a valid mesh) the simulation fitness with
-// rd_simulate's defaults.
+// The quality report, then the simulation fitness with rd_simulate's
+// defaults (no condition number: it needs a factorization per mesher).
 template <class GT>
 void measure(Column& col, const Tetrahedral_mesh_3<GT>& mesh, const Surface_mesh_3& surface, const Options& o)
 {
   col.quality = compute_quality_3(mesh, &surface);
   col.has_report = true;
   if(!col.quality.validity.is_valid())
-  {
     col.status = "invalid: " + cli::describe_invalid(col.quality.validity);
-    col.fitness_error = "invalid mesh";
-    return;
-  }
+  // The figures need positive tets only (a non-manifold boundary, as Mesh_3
+  // may give, still simulates); the function refuses anything less.
   if(!o.simulation)
     return;
   try

@@ -219,6 +219,7 @@ TEST(SliverFlips, ThreeTetsAroundALongEdgeBecomeTwo)
   const double before = min_dihedral_deg(m);
   Sliver_options o;
   o.smoothing = o.perturbation = false;
+  o.anchor_boundary_vertices = false; // every vertex is on the boundary: the flip alone
   const auto r = check_elimination(m, o);
   EXPECT_EQ(r.flips_32, 1u);
   EXPECT_EQ(m.cells.size(), 2u);
@@ -233,6 +234,7 @@ TEST(SliverFlips, FourFourFlipPicksTheShortDiagonal)
   const double before = min_dihedral_deg(m);
   Sliver_options o;
   o.smoothing = o.perturbation = false;
+  o.anchor_boundary_vertices = false; // the flip alone
   const auto r = check_elimination(m, o);
   EXPECT_EQ(r.flips_44, 1u);
   EXPECT_EQ(m.cells.size(), 4u);
@@ -363,6 +365,7 @@ TEST(SliverCollapses, FreeVertexNextToAFaceIsCollapsed)
   Mesh m = make_mesh(pts, cells);
   Sliver_options o;
   o.flips = o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = false;
+  o.anchor_boundary_vertices = false; // the collapse alone
   const double before = min_dihedral_deg(m);
   ASSERT_LT(before, 1.0);
   const auto r = check_elimination(m, o);
@@ -489,4 +492,61 @@ TEST(SliverMeasure, DISABLED_Table)
   row("jittered grid 20^3", jittered_grid_mesh(20, 1e-3, 7));
   row("jittered grid 40^3", jittered_grid_mesh(40, 1e-3, 7));
   row("random 20000", random_points_mesh(20000, 5));
+}
+
+TEST(SliverAnchoring, BoundaryVerticesGetAnInteriorNeighbour)
+{
+  // A tet split at its centroid d, and an ear: a flat tet on its slanted
+  // face whose apex v sees only boundary vertices. Pushed in, v would go
+  // through that face and stay there in a spring model; the step links it
+  // to d by a 2-3 flip, with no worse angle and no smaller altitude.
+  const double lift = 0.15 / std::sqrt(3.0);
+  const std::vector<Point> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.25, 0.25, 0.25},
+                                  {1 / 3.0 + lift, 1 / 3.0 + lift, 1 / 3.0 + lift}};
+  std::vector<Mesh::Cell> cells = {{4, 1, 2, 3}, {0, 4, 2, 3}, {0, 1, 4, 3}, {0, 1, 2, 4}, {5, 1, 3, 2}};
+  for(auto& t : cells)
+    if(CGAL::orientation(pts[t[0]], pts[t[1]], pts[t[2]], pts[t[3]]) == CGAL::NEGATIVE)
+      std::swap(t[2], t[3]);
+  Mesh m = make_mesh(pts, cells);
+  auto neighbours_inside = [](const Mesh& x, Index v) {
+    for(const auto& c : x.cells)
+      if(std::count(c.begin(), c.end(), v) && std::count(c.begin(), c.end(), 4u))
+        return true;
+    return false;
+  };
+  auto min_altitude = [](const Mesh& x) {
+    double h = 1e300;
+    for(const auto& c : x.cells)
+    {
+      const auto& a = x.points[c[0]];
+      const double six_v = CGAL::determinant(x.points[c[1]] - a, x.points[c[2]] - a, x.points[c[3]] - a);
+      double largest = 0;
+      for(int i = 0; i < 4; ++i)
+        largest = std::max(largest, std::sqrt(CGAL::cross_product(x.points[c[(i + 2) % 4]] - x.points[c[(i + 1) % 4]],
+                                                                  x.points[c[(i + 3) % 4]] - x.points[c[(i + 1) % 4]])
+                                                  .squared_length()));
+      h = std::min(h, six_v / largest);
+    }
+    return h;
+  };
+  ASSERT_FALSE(neighbours_inside(m, 5));
+  const double altitude_before = min_altitude(m), angle_before = min_dihedral_deg(m);
+  Sliver_options o;
+  o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = o.collapses = false;
+  o.flips = false; // the anchoring alone
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.anchored_vertices, 1u);
+  EXPECT_EQ(r.unanchored_vertices, 0u);
+  EXPECT_EQ(r.flips_23, 1u);
+  EXPECT_TRUE(neighbours_inside(m, 5));
+  EXPECT_EQ(m.cells.size(), 6u);
+  EXPECT_GE(min_altitude(m), altitude_before);
+  EXPECT_GE(min_dihedral_deg(m), angle_before);
+
+  // Off, nothing changes.
+  Mesh same = make_mesh(pts, cells);
+  o.anchor_boundary_vertices = false;
+  const auto off = check_elimination(same, o);
+  EXPECT_EQ(off.anchored_vertices, 0u);
+  EXPECT_FALSE(neighbours_inside(same, 5));
 }

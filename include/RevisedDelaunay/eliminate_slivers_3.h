@@ -65,6 +65,15 @@ struct Sliver_options
   /// Free vertices that are no input point (`input_vertex` no_index)
   /// collapsed onto a neighbour when that beats moving them.
   bool collapses = true;
+  /// A boundary vertex whose neighbours are all on the boundary is linked to
+  /// an interior vertex by a 2-3 flip across an inner face of its star, or
+  /// by an interior point in its star (no tet under `min_dihedral_deg` made,
+  /// unless one was there, and no tet with a smaller altitude than the
+  /// star's smallest: the explicit time step stays): held by
+  /// surface springs alone, it goes through its star when pushed by half an
+  /// edge, and a mass-spring model keeps it there (paper Fig. 11;
+  /// compute_simulation_fitness_3.h measures it).
+  bool anchor_boundary_vertices = true;
   unsigned seed = 0;
 };
 
@@ -83,6 +92,8 @@ struct Sliver_elimination_report
   std::size_t edge_removals = 0; ///< interior edges of degree 5 to 7 removed (ring re-triangulated)
   std::size_t steiner_points = 0; ///< interior points inserted
   std::size_t collapses = 0;      ///< free vertices removed by an edge collapse
+  std::size_t anchored_vertices = 0; ///< boundary vertices linked to an interior one (2-3 flips)
+  std::size_t unanchored_vertices = 0; ///< boundary vertices left with boundary neighbours only
   double seconds = 0;
   Mesh_status status = Mesh_status::success;
 };
@@ -146,6 +157,8 @@ public:
         m_dirty.assign(ws.capacity(), 1);
       }
     }
+    if(m_options.anchor_boundary_vertices && !cancelled)
+      anchor_boundary_vertices(ws, r);
     ws.finish();
     summarize(r.min_dihedral_after, r.below_5_after, r.below_10_after, r.marked_after);
     r.status = cancelled ? Mesh_status::cancelled : Mesh_status::success;
@@ -291,6 +304,212 @@ private:
     if(new_min > old_min + m_move.min_gain)
       return true;
     return sd_marked && new_min >= old_min && new_sd < old_sd - 1e-9;
+  }
+
+  // The smallest altitude of a tet, 3V / (largest face area): an explicit
+  // time step scales with it, so anchoring never lowers it (a Steiner point
+  // in a small star would make tets that set the whole mesh's step).
+  static double min_altitude(const typename GT::Point_3& a, const typename GT::Point_3& b,
+                             const typename GT::Point_3& c, const typename GT::Point_3& d)
+  {
+    const qm::Vec3 p[4] = {qm::to_vec3(a), qm::to_vec3(b), qm::to_vec3(c), qm::to_vec3(d)};
+    const double six_v = qm::dot(qm::cross(qm::sub(p[1], p[0]), qm::sub(p[2], p[0])), qm::sub(p[3], p[0]));
+    double largest = 0;
+    for(int i = 0; i < 4; ++i)
+    {
+      const qm::Vec3 &u = p[(i + 1) % 4], &v = p[(i + 2) % 4], &w = p[(i + 3) % 4];
+      largest = std::max(largest, qm::norm(qm::cross(qm::sub(v, u), qm::sub(w, u))));
+    }
+    return largest > 0 ? six_v / largest : 0;
+  }
+
+  double cells_min_altitude(const Index* cells, std::size_t n) const
+  {
+    double h = std::numeric_limits<double>::infinity();
+    for(std::size_t k = 0; k < n; ++k)
+    {
+      const auto& t = m_mesh.cells[cells[k]];
+      h = std::min(h, min_altitude(m_mesh.points[t[0]], m_mesh.points[t[1]], m_mesh.points[t[2]], m_mesh.points[t[3]]));
+    }
+    return h;
+  }
+
+  // See Sliver_options::anchor_boundary_vertices. In vertex order; the
+  // best admissible 2-3 flip of each unanchored vertex's star.
+  void anchor_boundary_vertices(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r)
+  {
+    const auto& mesh = ws.mesh();
+    std::vector<char> anchored(mesh.points.size(), 0), used(mesh.points.size(), 0);
+    for(Index c = 0; c < ws.capacity(); ++c)
+      if(ws.is_alive(c))
+        for(Index u : mesh.cells[c])
+        {
+          used[u] = 1;
+          for(Index w : mesh.cells[c])
+            if(!ws.on_boundary(w))
+              anchored[u] = 1;
+        }
+    using Cell = std::array<Index, 4>;
+    std::array<Cell, 3> best_cells, fresh;
+    for(Index v = 0; v < mesh.points.size(); ++v)
+    {
+      if(!used[v] || !ws.on_boundary(v) || anchored[v])
+        continue;
+      vertex_star(ws, v, m_star);
+      double best = -1;
+      Index best_k = no_index, best_n = no_index;
+      for(Index k : m_star)
+      {
+        const int i = ws.index_in(k, v);
+        const Index n = mesh.neighbors[k][i];
+        if(n == no_index)
+          continue; // the face opposite v is on the boundary
+        Index d = no_index;
+        for(Index w : mesh.cells[n])
+          if(ws.index_in(k, w) < 0)
+            d = w;
+        if(d == no_index || ws.on_boundary(d))
+          continue;
+        double worst = 10, altitude = std::numeric_limits<double>::infinity();
+        bool ok = true;
+        for(int j = 0, m = 0; j < 4 && ok; ++j)
+        {
+          if(j == i)
+            continue;
+          Cell t = mesh.cells[k];
+          t[j] = d; // the face vertex j swapped for d: one of the three new tets
+          const auto& P = mesh.points;
+          ok = ws.positive(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
+          if(ok)
+          {
+            worst = std::min(worst, tet_min_dihedral(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
+            altitude = std::min(altitude, min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
+          }
+          fresh[std::size_t(m++)] = t;
+        }
+        const double old_worst = std::min(ws.min_dihedral(k), ws.min_dihedral(n));
+        const Index pair[2] = {k, n};
+        if(ok && worst >= std::min(old_worst, m_min_dihedral) && altitude >= cells_min_altitude(pair, 2) &&
+           worst > best)
+        {
+          best = worst;
+          best_cells = fresh;
+          best_k = k;
+          best_n = n;
+        }
+      }
+      if(best_k == no_index)
+      {
+        // No admissible flip: an interior point in v's star, the star
+        // re-filled as a cone from it.
+        if(anchor_by_point(ws, v, r))
+        {
+          anchored.resize(mesh.points.size(), 1); // the new point
+          used.resize(mesh.points.size(), 1);
+          for(Index k : m_star)
+            for(Index u : mesh.cells[k])
+              anchored[u] = 1;
+        }
+        else
+          ++r.unanchored_vertices;
+        continue;
+      }
+      const Index old_cells[2] = {best_k, best_n};
+      ws.replace(old_cells, 2, best_cells.data(), 3, m_slots);
+      ++r.flips_23;
+      ++r.anchored_vertices;
+      for(const Cell& t : best_cells)
+        for(Index u : t)
+          anchored[u] = 1;
+    }
+  }
+
+  // Up to `rounds` improve_apex() steps of the apex `y` of m_cone (sorted,
+  // worst first), its worst angle in `fy`; the cone's qualities follow.
+  void climb_apex(const Sliver_workspace_3<GT>& ws, int rounds, qm::Vec3& y, double& fy)
+  {
+    const auto& mesh = ws.mesh();
+    qm::Vec3 z;
+    double fz;
+    for(int round = 0; round < rounds && improve_apex(ws, m_cone, y, m_move, m_rng, z, fz); ++round)
+    {
+      y = z;
+      fy = fz;
+      const typename GT::Point_3 p(y[0], y[1], y[2]);
+      for(Cone_cell& k : m_cone)
+        k.quality = tet_min_dihedral(mesh.points[k.v[0]], mesh.points[k.v[1]], mesh.points[k.v[2]], p);
+      sort_cone(m_cone);
+    }
+  }
+
+  // A free point inside the star of boundary vertex v (in m_star), placed
+  // by improve_apex() from each star cell's centroid that sees the whole
+  // star's boundary; kept when no tet under min(the star's worst,
+  // min_dihedral_deg) is made. The star becomes the cone from it (m_star
+  // then holds the new cells).
+  bool anchor_by_point(Sliver_workspace_3<GT>& ws, Index v, Sliver_elimination_report& r)
+  {
+    using Point_3 = typename GT::Point_3;
+    const auto& mesh = ws.mesh();
+    double worst_old = 10;
+    for(Index k : m_star)
+      worst_old = std::min(worst_old, ws.min_dihedral(k));
+    const std::vector<std::array<Index, 3>> faces = cavity_faces(mesh, m_star);
+    double best = -1;
+    qm::Vec3 best_point{};
+    for(Index k : m_star)
+    {
+      qm::Vec3 x{0, 0, 0};
+      for(Index u : mesh.cells[k])
+      {
+        const qm::Vec3 pu = qm::to_vec3(mesh.points[u]);
+        for(int i = 0; i < 3; ++i)
+          x[i] += pu[i] / 4;
+      }
+      const Point_3 s0(x[0], x[1], x[2]);
+      m_cone.clear();
+      bool inside = true;
+      for(const auto& f : faces)
+      {
+        if(!ws.positive(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]], s0))
+          inside = false;
+        const double q = tet_min_dihedral(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]], s0);
+        m_cone.push_back(Cone_cell{{f[0], f[1], f[2], no_index}, 3, q, Index(m_cone.size())});
+      }
+      if(!inside)
+        continue;
+      sort_cone(m_cone);
+      qm::Vec3 y = x;
+      double fy = m_cone.front().quality;
+      climb_apex(ws, 6, y, fy);
+      if(fy > best)
+      {
+        best = fy;
+        best_point = y;
+      }
+    }
+    if(best < std::min(worst_old, m_min_dihedral))
+      return false;
+    {
+      const Point_3 q(best_point[0], best_point[1], best_point[2]);
+      double altitude = std::numeric_limits<double>::infinity();
+      for(const auto& f : faces)
+        altitude = std::min(altitude, min_altitude(mesh.points[f[0]], mesh.points[f[1]], mesh.points[f[2]], q));
+      if(altitude < cells_min_altitude(m_star.data(), m_star.size()))
+        return false;
+    }
+    const Index w = ws.add_vertex(Point_3(best_point[0], best_point[1], best_point[2]));
+    m_move_tries.push_back(0);
+    m_new_cells.clear();
+    for(const auto& f : faces)
+      m_new_cells.push_back({f[0], f[1], f[2], w});
+    const std::vector<Index> old_cells = m_star;
+    ws.replace(old_cells.data(), int(old_cells.size()), m_new_cells.data(), int(m_new_cells.size()), m_slots);
+    m_star = m_slots;
+    ++r.steiner_points;
+    ++r.anchored_vertices;
+    (void)v;
+    return true;
   }
 
   bool try_flip(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r)
@@ -579,17 +798,9 @@ private:
           m_cone.push_back(Cone_cell{{f[0], f[1], f[2], no_index}, 3, q, Index(m_cone.size())});
         }
         sort_cone(m_cone);
-        qm::Vec3 y = x, z;
-        double fy = worst_new, fz;
-        for(int round = 0; round < 4 && improve_apex(ws, m_cone, y, m_move, m_rng, z, fz); ++round)
-        {
-          y = z;
-          fy = fz;
-          const Point_3 p(y[0], y[1], y[2]);
-          for(Cone_cell& k : m_cone)
-            k.quality = tet_min_dihedral(mesh.points[k.v[0]], mesh.points[k.v[1]], mesh.points[k.v[2]], p);
-          sort_cone(m_cone);
-        }
+        qm::Vec3 y = x;
+        double fy = worst_new;
+        climb_apex(ws, 4, y, fy);
         if(fy > worst_old + m_move.min_gain && fy > best)
         {
           best = fy;

@@ -128,6 +128,9 @@ struct Revised_delaunay_report
   std::size_t sliver_flips = 0;         ///< 2-3, 3-2 and 4-4 flips
   std::size_t sliver_edge_removals = 0; ///< edges of degree 5 to 7 removed
   std::size_t sliver_moves = 0, sliver_collapses = 0, sliver_steiner_points = 0;
+  /// Boundary vertices linked to an interior vertex, and those left with
+  /// boundary neighbours only (Sliver_options::anchor_boundary_vertices).
+  std::size_t anchored_vertices = 0, unanchored_vertices = 0;
 
   /// One line per step, as also put in `Mesh_result_3::notices`.
   std::vector<std::string> lines() const
@@ -157,7 +160,8 @@ struct Revised_delaunay_report
                   std::to_string(min_dihedral_after) + " deg, tets < 5 deg " + s(below_5_before) + " -> " +
                   s(below_5_after) + ", < 10 deg " + s(below_10_before) + " -> " + s(below_10_after) + "; " +
                   s(sliver_flips) + " flips, " + s(sliver_edge_removals) + " edge removals, " + s(sliver_moves) +
-                  " moves, " + s(sliver_collapses) + " collapses, " + s(sliver_steiner_points) + " Steiner points");
+                  " moves, " + s(sliver_collapses) + " collapses, " + s(sliver_steiner_points) + " Steiner points; boundary vertices anchored " +
+                  s(anchored_vertices) + ", left with boundary neighbours only " + s(unanchored_vertices));
     return l;
   }
 };
@@ -627,6 +631,8 @@ private:
     m_report.sliver_moves = sr.vertex_moves;
     m_report.sliver_collapses = sr.collapses;
     m_report.sliver_steiner_points = sr.steiner_points;
+    m_report.anchored_vertices = sr.anchored_vertices;
+    m_report.unanchored_vertices = sr.unanchored_vertices;
     tag_boundary();
     m_report.slivers_eliminated = true;
     dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);

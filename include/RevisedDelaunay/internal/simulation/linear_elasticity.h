@@ -201,6 +201,23 @@ public:
     }
   }
 
+  /// Where block (row vertex u, column vertex v) starts in the values; its
+  /// three columns are `column_stride(v)` apart.
+  std::size_t block_offset(Index u, Index v) const
+  {
+    const auto first = m_neighbor.begin() + std::ptrdiff_t(m_start[v]);
+    const auto last = m_neighbor.begin() + std::ptrdiff_t(m_start[v + 1]);
+    return 9 * m_start[v] + 3 * std::size_t(std::lower_bound(first, last, u) - first);
+  }
+  std::size_t column_stride(Index v) const { return 3 * (m_start[v + 1] - m_start[v]); }
+
+  /// Zeroes the column block of vertex v (its three columns).
+  void clear_column(Index v)
+  {
+    const std::size_t first = 9 * m_start[v], last = 9 * m_start[v + 1];
+    std::fill(m_matrix.valuePtr() + first, m_matrix.valuePtr() + last, 0.0);
+  }
+
   Sparse_matrix& matrix() { return m_matrix; }
 
 private:
