@@ -11,6 +11,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -229,6 +233,29 @@ TEST(SimulationFitness, SameFiguresEveryRun)
   EXPECT_EQ(a.element_time_step, b.element_time_step);
   EXPECT_EQ(a.inverted_tets, b.inverted_tets);
 }
+
+#ifdef CGAL_LINKED_WITH_TBB
+TEST(SimulationFitness, SameFiguresOnOneThreadAndAll)
+{
+  Mesh m = kuhn_block(3, 3, 2, 0.01);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.002, 0.002);
+  for(auto& p : m.points)
+    p = Point(p.x() + jitter(rng), p.y() + jitter(rng), p.z() + jitter(rng));
+  const Simulation_fitness all = compute_simulation_fitness_3(m);
+  Simulation_fitness one;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = compute_simulation_fitness_3(m);
+  }
+  EXPECT_EQ(one.critical_time_step, all.critical_time_step);
+  EXPECT_EQ(one.element_time_step, all.element_time_step);
+  EXPECT_EQ(one.cg_iterations, all.cg_iterations);
+  EXPECT_EQ(one.pushes, all.pushes);
+  EXPECT_EQ(one.pushes_inverting, all.pushes_inverting);
+  EXPECT_EQ(one.inverted_tets, all.inverted_tets);
+}
+#endif
 
 TEST(SimulationFitness, BadInputIsRefused)
 {
