@@ -76,6 +76,16 @@ Mesh kuhn_block(int nx, int ny, int nz, double h)
   return m;
 }
 
+// Every point moved by up to `amplitude` per coordinate (seeded).
+Mesh jittered(Mesh m, unsigned seed, double amplitude)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-amplitude, amplitude);
+  for(auto& p : m.points)
+    p = Point(p.x() + jitter(rng), p.y() + jitter(rng), p.z() + jitter(rng));
+  return m;
+}
+
 } // namespace
 
 TEST(SimulationFitness, RegularTetMatchesTheHandFormula)
@@ -111,11 +121,7 @@ TEST(SimulationFitness, UnitsScaleTheStep)
 TEST(SimulationFitness, CriticalStepAgreesWithADenseEigensolver)
 {
   // A perturbed Kuhn block: no symmetry helps either side.
-  Mesh m = kuhn_block(3, 2, 2, 0.01);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> jitter(-0.0015, 0.0015);
-  for(auto& p : m.points)
-    p = Point(p.x() + jitter(rng), p.y() + jitter(rng), p.z() + jitter(rng));
+  const Mesh m = jittered(kuhn_block(3, 2, 2, 0.01), 7, 0.0015);
   for(const auto& c : m.cells)
     ASSERT_EQ(CGAL::orientation(m.points[c[0]], m.points[c[1]], m.points[c[2]], m.points[c[3]]), CGAL::POSITIVE);
   const Soft_tissue_material mat;
@@ -237,11 +243,7 @@ TEST(SimulationFitness, SameFiguresEveryRun)
 #ifdef CGAL_LINKED_WITH_TBB
 TEST(SimulationFitness, SameFiguresOnOneThreadAndAll)
 {
-  Mesh m = kuhn_block(3, 3, 2, 0.01);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.002, 0.002);
-  for(auto& p : m.points)
-    p = Point(p.x() + jitter(rng), p.y() + jitter(rng), p.z() + jitter(rng));
+  const Mesh m = jittered(kuhn_block(3, 3, 2, 0.01), 3, 0.002);
   const Simulation_fitness all = compute_simulation_fitness_3(m);
   Simulation_fitness one;
   {
