@@ -321,6 +321,47 @@ inline Baseline_result run_mesh_3_once(const Surface_mesh_3& surface, double h, 
 
 } // namespace detail
 
+namespace detail {
+
+/*!
+ * Runs `once(scale)` until the tet count is within `target.tolerance` of
+ * `target.tets` (once, at scale 1, without a target): each run multiplies
+ * the scale by cbrt(count / target), the count going as the inverse cube of
+ * the size; at most `target.max_runs` runs. Returns the run closest to the
+ * target, its command saying how it was matched.
+ */
+template <class Once>
+Baseline_result match_tet_count(const Tet_count_target& target, const Once& once)
+{
+  Baseline_result best;
+  double best_error = std::numeric_limits<double>::infinity();
+  double scale = 1;
+  const int runs = target.tets > 0 ? std::max(1, target.max_runs) : 1;
+  int done = 0;
+  for(int run = 0; run < runs; ++run)
+  {
+    Baseline_result r = once(scale);
+    ++done;
+    if(target.tets == 0)
+      return r;
+    const double ratio = double(r.mesh.cells.size()) / double(target.tets);
+    const double error = std::abs(std::log(ratio));
+    if(error < best_error)
+    {
+      best_error = error;
+      best = std::move(r);
+    }
+    if(std::abs(ratio - 1) <= target.tolerance)
+      break;
+    scale *= std::cbrt(ratio);
+  }
+  best.command += ", matched to " + std::to_string(target.tets) + " tets in " + std::to_string(done) + " run" +
+                  (done > 1 ? "s" : "");
+  return best;
+}
+
+} // namespace detail
+
 /*!
  * Runs `CGAL::make_mesh_3` on a `Polyhedral_mesh_domain_3` of `surface` with
  * the criteria of `mapping` at granularity g.
@@ -341,31 +382,8 @@ inline Baseline_result run_mesh_3(const Surface_mesh_3& surface, int granularity
   try
   {
     const double h = granularity_spacing(surface, granularity);
-    Baseline_result best;
-    double best_error = std::numeric_limits<double>::infinity();
-    double scale = 1;
-    const int runs = target.tets > 0 ? std::max(1, target.max_runs) : 1;
-    int done = 0;
-    for(int run = 0; run < runs; ++run)
-    {
-      Baseline_result r = detail::run_mesh_3_once(surface, h, mapping, scale);
-      ++done;
-      if(target.tets == 0)
-        return r;
-      const double ratio = double(r.mesh.cells.size()) / double(target.tets);
-      const double error = std::abs(std::log(ratio));
-      if(error < best_error)
-      {
-        best_error = error;
-        best = std::move(r);
-      }
-      if(std::abs(ratio - 1) <= target.tolerance)
-        break;
-      scale *= std::cbrt(ratio);
-    }
-    best.command += ", matched to " + std::to_string(target.tets) + " tets in " + std::to_string(done) + " run" +
-                    (done > 1 ? "s" : "");
-    return best;
+    return detail::match_tet_count(target,
+                                   [&](double scale) { return detail::run_mesh_3_once(surface, h, mapping, scale); });
   }
   catch(const std::exception& e)
   {

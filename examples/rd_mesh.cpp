@@ -4,6 +4,7 @@
 #include "cli_policies.h"
 #include "cli_report.h"
 
+#include <RevisedDelaunay/Image_inside_oracle_3.h>
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
@@ -48,7 +49,9 @@ const char* usage =
     "images (paper §3.1):\n"
     "  --label L              organ label of a labelled image\n"
     "  --threshold T          organ = voxels >= T of a gray-level image\n"
-    "  --segmentation S       balloon | marching   (default: balloon)\n"
+    "  --segmentation S       auto | balloon | marching | none (default: auto: the balloon for a\n"
+    "                         genus-0 organ, else the iso-surface, of any topology; none:\n"
+    "                         Space-Disassembling straight from the image, no surface)\n"
     "  --seed-point X,Y,Z     start of the balloon (default: the deepest voxel)\n"
     "  --save-surface F.off   keep the surface extracted from the image\n"
     "revised Delaunay (paper §3):\n"
@@ -88,7 +91,7 @@ struct Options
   bool drop_outside = false;
   std::optional<long> label;
   std::optional<double> threshold;
-  std::string segmentation = "balloon";
+  std::string segmentation = "auto";
   std::optional<std::array<double, 3>> seed_point;
   std::string save_surface;
 };
@@ -231,13 +234,16 @@ Options parse(int argc, char** argv)
 }
 
 
-Mesh_result_3<> run_algorithm(const std::string& algorithm, const Surface_mesh_3& surface, const Options& o,
+Mesh_result_3<> run_algorithm(const std::string& algorithm, const Surface_mesh_3& surface,
+                              const Image_inside_oracle_3<>* image_oracle, const Options& o,
                               rd_cli::Stderr_progress_visitor& visitor)
 {
   if(algorithm == "space")
   {
     Space_disassembling_options so;
     so.granularity = o.granularity;
+    if(image_oracle)
+      return space_disassembling_mesh_3_with_oracle(*image_oracle, so, visitor);
     return space_disassembling_mesh_3(surface, so, visitor);
   }
   if(algorithm == "revised")
@@ -300,6 +306,7 @@ int main(int argc, char** argv)
     CGAL::Real_timer timer;
     timer.start();
     Surface_mesh_3 surface;
+    std::optional<Image_inside_oracle_3<>> image_oracle;
     if(is_image_path(o.input))
     {
       const Voxel_image_3 image = read_image(o.input);
@@ -311,10 +318,22 @@ int main(int argc, char** argv)
       so.threshold = o.threshold;
       so.method = o.segmentation;
       so.seed_point = o.seed_point;
-      Image_segmentation_report sr;
-      surface = segment_image(image, so, &sr, visitor);
-      for(const std::string& n : sr.notices)
-        visitor.on_notice(n);
+      if(o.segmentation == "none")
+      {
+        if(o.algorithm != "space")
+          throw Input_error(Input_error_kind::invalid_parameter,
+                            "--segmentation none (Space-Disassembling straight from the image) needs --algorithm space");
+        if(!o.save_surface.empty())
+          throw Input_error(Input_error_kind::invalid_parameter, "--segmentation none makes no surface to save");
+        image_oracle.emplace(make_image_inside_oracle_3(image, so));
+      }
+      else
+      {
+        Image_segmentation_report sr;
+        surface = segment_image(image, so, &sr, visitor);
+        for(const std::string& n : sr.notices)
+          visitor.on_notice(n);
+      }
     }
     else
     {
@@ -334,7 +353,7 @@ int main(int argc, char** argv)
     for(const std::string& algorithm : algorithms)
     {
       visitor.prefix = (algorithms.size() > 1) ? algorithm + ": " : "";
-      Mesh_result_3<> result = run_algorithm(algorithm, surface, o, visitor);
+      Mesh_result_3<> result = run_algorithm(algorithm, surface, image_oracle ? &*image_oracle : nullptr, o, visitor);
       if(result.status == Mesh_status::cancelled)
         throw std::runtime_error(algorithm + " mesher cancelled");
       for(const std::string& n : result.notices)
@@ -343,7 +362,7 @@ int main(int argc, char** argv)
       if(o.report == "none")
         q.validity = check_validity(result.mesh); // what decides whether the mesh is written
       else
-        q = compute_quality_3(result.mesh, &surface);
+        q = compute_quality_3(result.mesh, image_oracle ? nullptr : &surface);
       q.stage_times = result.stage_times;
       std::string label = algorithm;
       bool refused = false;

@@ -7,6 +7,7 @@
 
 #include <CGAL/IO/OFF.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -17,11 +18,18 @@ namespace {
 
 const char* usage =
     "usage: rd_segment IMAGE (--label L | --threshold T | --window LO,HI) [options]\n"
+    "       rd_segment IMAGE --list-labels [--threshold T]\n"
     "  IMAGE              .inr, .inr.gz, .hdr/.img (Analyze), .nii, .nii.gz (NIfTI, if built with it)\n"
-    "  --method M         balloon | marching   (default: balloon)\n"
+    "  --list-labels      each label with its voxels, components, shells and genus (a gray image:\n"
+    "                     its intensity range, and these figures for --threshold T)\n"
+    "  --method M         balloon | marching | auto   (default: balloon; auto: marching when the\n"
+    "                     organ is not genus 0)\n"
     "  --seed-point X,Y,Z start of the balloon, world units (default: the deepest voxel)\n"
-    "  --edge-length E    balloon edge length before subdivision (default: 2 mean voxel spacings)\n"
-    "  --butterfly N      rounds of butterfly subdivision (default: 1)\n"
+    "  --edge-length E    edge length before subdivision (default: 2 mean voxel spacings for the\n"
+    "                     balloon, 1.25 for the marching surface's remeshing)\n"
+    "  --remesh N         marching: rounds of isotropic remeshing (default: 3; 0: the raw surface)\n"
+    "  --min-component V  marching: drop components enclosing fewer than V voxels (default: 8)\n"
+    "  --butterfly N      rounds of butterfly subdivision (default: 1 for the balloon, 0 for marching)\n"
     "  --sigma S          Gaussian smoothing of the label for the balloon, voxels (default: 1)\n"
     "  --fit N            iterations of the balloon's final fit to the label (default: 60; 0: none)\n"
     "  --fine-ratio R     edge length near thin features of the label, fraction of the target (default: 0.5)\n"
@@ -61,7 +69,7 @@ int main(int argc, char** argv)
   using namespace RevisedDelaunay;
   std::string input, output;
   Image_segmentation_options o;
-  bool compare = false, quiet = false;
+  bool compare = false, quiet = false, list = false;
   std::size_t samples = 200000;
   try
   {
@@ -77,6 +85,12 @@ int main(int argc, char** argv)
       }
       else if(a == "--method")
         o.method = value();
+      else if(a == "--list-labels")
+        list = true;
+      else if(a == "--remesh")
+        o.remesh_iterations = int(rd_cli::parse_int(a, value()));
+      else if(a == "--min-component")
+        o.min_component_voxels = rd_cli::parse_double(a, value());
       else if(a == "--seed-point")
       {
         const auto s = parse_list(a, value(), 3);
@@ -142,9 +156,39 @@ int main(int argc, char** argv)
                 << image.dims[2] << " " << image.voxel_type << " voxels of " << image.spacing[0] << " x "
                 << image.spacing[1] << " x " << image.spacing[2] << ", origin (" << image.origin[0] << ", "
                 << image.origin[1] << ", " << image.origin[2] << ")\n";
+    if(list)
+    {
+      std::vector<Image_selection_summary> rows;
+      if(image.integral)
+        rows = list_labels(image);
+      else
+      {
+        const auto mm = std::minmax_element(image.values.begin(), image.values.end());
+        std::printf("%s: gray-level image (%s), intensities from %g to %g\n", image.name.c_str(),
+                    image.voxel_type.c_str(), double(*mm.first), double(*mm.second));
+        if(o.threshold || o.window)
+          rows.push_back(summarize_selection(image, o));
+        else
+          std::printf("give --threshold T for the voxels, components, shells and genus of a selection\n");
+      }
+      if(!rows.empty())
+      {
+        std::printf("| %-26s | %10s | %10s | %6s | %5s | %9s |\n", "selection", "voxels", "components", "shells",
+                    "genus", "Euler ch.");
+        std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(28, '-').c_str(), std::string(12, '-').c_str(),
+                    std::string(12, '-').c_str(), std::string(8, '-').c_str(), std::string(7, '-').c_str(),
+                    std::string(11, '-').c_str());
+        for(const auto& r : rows)
+          std::printf("| %-26s | %10zu | %10zu | %6zu | %5ld | %9ld |\n", r.selection.c_str(), r.voxels, r.components,
+                      r.shells, r.genus, r.euler_characteristic);
+      }
+      return 0;
+    }
     const std::vector<std::string> methods =
         compare ? std::vector<std::string>{"balloon", "marching"} : std::vector<std::string>{o.method};
     std::vector<Segmentation_measures> measures;
+    std::vector<std::string> ignored;
+    const std::string wanted = compare ? internal::resolve_method(image, o, ignored) : o.method; // what --output gets
     for(const std::string& method : methods)
     {
       Image_segmentation_options om = o;
@@ -171,7 +215,7 @@ int main(int argc, char** argv)
                   << p.refined_faces << " faces refined, " << p.moved_vertices << " vertex moves kept, "
                   << p.rejected_moves << " undone\n";
       }
-      if(!output.empty() && method == o.method)
+      if(!output.empty() && (!compare || (method == report.method && method == wanted)))
       {
         if(!CGAL::IO::write_OFF(output, surface, CGAL::parameters::stream_precision(17)))
           throw Output_error("cannot write '" + output + "'");
@@ -202,6 +246,7 @@ int main(int argc, char** argv)
     print_row("normal angle, max (deg)", measures, &M::max_normal_angle, " %12.2f |");
     print_row("volume (mm^3)", measures, &M::volume, " %12.0f |");
     print_row("label voxel volume (mm^3)", measures, &M::label_volume, " %12.0f |");
+    print_row("reference volume (mm^3)", measures, &M::reference_volume, " %12.0f |");
     print_row("volume error", measures, &M::volume_error, " %+12.4f |");
     print_row("Hausdorff to label boundary (vox)", measures, &M::hausdorff_voxels, " %12.3f |");
     print_row("  surface -> label boundary (vox)", measures, &M::surface_to_label, " %12.3f |");

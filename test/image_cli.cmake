@@ -33,3 +33,15 @@ if(TARGET rd_segment AND EXISTS ${RD_DATA_DIR}/images/liver.inr.gz)
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_segment>|${RD_DATA_DIR}/images/liver.inr.gz|--label|7|--quiet"
             "-DMESSAGE=label 7 is empty" -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 endif()
+
+# Images of any topology (issue 17): the skull by the iso-surface, the
+# balloon's refusal naming the way out, Space-Disassembling straight from
+# the image, a hollow ball through all three meshers, --list-labels.
+if(TARGET rd_mesh AND TARGET rd_segment AND EXISTS ${RD_DATA_DIR}/images/skull_2.9.inr)
+  add_test(NAME cli.images.any_topology
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/image_cli_check.py $<TARGET_FILE:rd_mesh>
+            $<TARGET_FILE:rd_segment> ${RD_DATA_DIR}/images/skull_2.9.inr ${RD_DATA_DIR}/images/liver.inr.gz
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/hollow_sphere.off ${CMAKE_CURRENT_BINARY_DIR}/image_cli_out)
+  set_tests_properties(cli.images.any_topology PROPERTIES PASS_REGULAR_EXPRESSION "image CLI checks passed"
+                                                           TIMEOUT 600)
+endif()

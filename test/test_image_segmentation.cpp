@@ -1,4 +1,5 @@
 // Image input, balloon segmentation and the marching reference (issue 6).
+#include <RevisedDelaunay/Image_inside_oracle_3.h>
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/read_image.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -305,8 +307,8 @@ TEST(ImageSegmentation, PullMovesTheSurfaceOntoTheLabelBoundary)
   Image_segmentation_report r1, r2;
   const internal::Organ organ = internal::prepare_organ(label, o, r1);
   const internal::Organ missing = internal::prepare_organ(shorter, o, r2);
-  std::vector<std::string> notices;
-  Surface_mesh_3 sm = internal::iso_surface(missing.volume, notices);
+  internal::Iso_surface_report ir;
+  Surface_mesh_3 sm = internal::iso_surface(missing.volume, 0.0, ir);
   const Segmentation_measures before = measure_segmentation(sm, label, o);
   EXPECT_NEAR(before.label_to_surface, 2.0, 1e-9);
   const Boundary_pull_report p = internal::pull_to_label_boundary(sm, organ.volume, 1.0, 5, 0.3, 22.0);
@@ -422,20 +424,10 @@ Triangle_quality triangle_quality(const Surface_mesh_3& sm)
   return q;
 }
 
-// The acceptance criteria of issue 6 on CGAL's liver.inr.gz (label 255).
-// DISABLED: with assertions on (-UNDEBUG) it runs to the end (the fit's
-// subset re-meshing no longer trips CGAL's "is_on_patch_border(end)") but
-// takes about 130 s, and the balloon's min angle (22.07) is under that of the
-// marching iso-surface before butterfly (22.79); doc/image_segmentation.md.
-// Run it with --gtest_also_run_disabled_tests --gtest_filter='*Liver*'.
-TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
+// The acceptance criteria of issue 6 on CGAL's liver.inr.gz (label 255),
+// on `im`: the whole image, or a crop of it.
+void expect_liver_criteria(const Voxel_image_3& im)
 {
-  const std::string path = RD_DATA_DIR "/images/liver.inr.gz";
-  if(!fs::exists(path))
-    GTEST_SKIP() << path << " is missing (install libcgal-demo)";
-  const Voxel_image_3 im = read_image(path);
-  ASSERT_EQ(im.voxel_type, "uint8");
-  EXPECT_NEAR(im.spacing[2], 1.3333, 1e-3);
   Image_segmentation_options o = label_options(255);
   Image_segmentation_report r;
   const Surface_mesh_3 balloon = segment_image(im, o, &r);
@@ -447,21 +439,22 @@ TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
   EXPECT_FALSE(b.self_intersecting);
   EXPECT_EQ(euler_of(balloon), 2);
   EXPECT_LE(std::abs(b.volume_error), 0.03) << b.volume << " vs " << b.label_volume;
-  RecordProperty("hausdorff_voxels", std::to_string(b.hausdorff_voxels));
+  ::testing::Test::RecordProperty("hausdorff_voxels", std::to_string(b.hausdorff_voxels));
   EXPECT_LE(b.hausdorff_voxels, 1.5) << "surface -> label " << b.surface_to_label << ", label -> surface "
                                      << b.label_to_surface;
   EXPECT_GE(b.min_angle, 20.0);
   EXPECT_GT(r.balloon.pull.far_label_before, 0u); // the pull had work to do here
 
-  // the iso-surface reference (marching tetrahedra, largest component), as
-  // `method = "marching"` builds it before butterfly (interpolating, butterfly
-  // keeps its vertices and the shapes of its worst triangles)
-  std::vector<std::string> notices;
+  // the raw marching surface of the balloon's organ (largest component, the
+  // label's mask), as issue 6 compares it: the paper's Fig. 4.b, before the
+  // remeshing `method = "marching"` now applies (which is not what is
+  // compared here)
+  internal::Iso_surface_report ir;
   Image_segmentation_report rm;
   Image_segmentation_options om = o;
   om.check_topology = false;
   const internal::Organ organ = internal::prepare_organ(im, om, rm);
-  const Surface_mesh_3 marching = internal::iso_surface(organ.volume, notices);
+  const Surface_mesh_3 marching = internal::iso_surface(organ.volume, 0.0, ir);
   ASSERT_TRUE(CGAL::is_closed(marching));
   const Triangle_quality m = triangle_quality(marching);
   EXPECT_GT(b.min_angle, m.min_angle);
@@ -476,4 +469,377 @@ TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
   ASSERT_EQ(result.status, Mesh_status::success);
   const Quality_report q = compute_quality_3(result.mesh, &balloon);
   EXPECT_TRUE(q.validity.is_valid());
+}
+
+/// The liver image, or nothing if libcgal-demo's data is missing.
+std::optional<Voxel_image_3> liver_image()
+{
+  const std::string path = RD_DATA_DIR "/images/liver.inr.gz";
+  if(!fs::exists(path))
+    return std::nullopt;
+  Voxel_image_3 im = read_image(path);
+  EXPECT_EQ(im.voxel_type, "uint8");
+  EXPECT_NEAR(im.spacing[2], 1.3333, 1e-3);
+  return im;
+}
+
+// In CI: the same criteria, with the same thresholds, on a crop of the liver
+// image: voxels [54, 150) x [38, 140) x [33, 147), the low-x, low-y part of
+// label 255's bounding box [54, 388) x [38, 317) x [33, 147) (450k of its 3.16M
+// voxels, cut flat by the crop on two sides), which takes some 15 s.
+TEST(ImageSegmentation, LiverCropMeetsTheIssueCriteria)
+{
+  const std::optional<Voxel_image_3> full = liver_image();
+  if(!full)
+    GTEST_SKIP() << "liver.inr.gz is missing (install libcgal-demo)";
+  const std::array<std::size_t, 3> lo{{54, 38, 33}}, hi{{150, 140, 147}};
+  Voxel_image_3 crop = *full;
+  for(int a = 0; a < 3; ++a)
+  {
+    crop.dims[a] = hi[a] - lo[a];
+    crop.origin[a] = full->origin[a] + double(lo[a]) * full->spacing[a];
+  }
+  crop.values.assign(crop.size(), 0);
+  for(std::size_t k = lo[2]; k < hi[2]; ++k)
+    for(std::size_t j = lo[1]; j < hi[1]; ++j)
+      for(std::size_t i = lo[0]; i < hi[0]; ++i)
+        crop.values[crop.index(i - lo[0], j - lo[1], k - lo[2])] = full->value(i, j, k);
+  expect_liver_criteria(crop);
+}
+
+// The whole liver: about 130 s with assertions on, so not in ctest's default
+// run (scripts/demo meshes the whole liver). Run it with
+// --gtest_also_run_disabled_tests --gtest_filter='*Liver*'.
+TEST(ImageSegmentation, DISABLED_LiverBalloonMeetsTheIssueCriteria)
+{
+  const std::optional<Voxel_image_3> full = liver_image();
+  if(!full)
+    GTEST_SKIP() << "liver.inr.gz is missing (install libcgal-demo)";
+  expect_liver_criteria(*full);
+}
+
+namespace {
+
+/// A float image of the field `f(x, y, z)` (world coordinates) sampled at the
+/// voxel centres: a gray-level image whose level sets are known exactly.
+template <class F>
+Voxel_image_3 gray_image(const F& f, const std::array<std::size_t, 3>& dims, const std::array<double, 3>& spacing)
+{
+  Voxel_image_3 im;
+  im.name = "'gray'";
+  im.dims = dims;
+  im.spacing = spacing;
+  im.origin = {{0, 0, 0}};
+  im.voxel_type = "float32";
+  im.integral = false;
+  im.values.assign(im.size(), 0);
+  for(std::size_t k = 0; k < dims[2]; ++k)
+    for(std::size_t j = 0; j < dims[1]; ++j)
+      for(std::size_t i = 0; i < dims[0]; ++i)
+        im.values[im.index(i, j, k)] = float(f(double(i) * spacing[0], double(j) * spacing[1], double(k) * spacing[2]));
+  return im;
+}
+
+/// Intensity 100 - 10 d, d the distance to a torus's core circle (radius 12,
+/// centre (20, 20, 14)): the level 60 is the torus of tube radius 4.
+Voxel_image_3 torus_gray_image()
+{
+  return gray_image(
+    [](double x, double y, double z) {
+      const double rho = std::hypot(x - 20, y - 20) - 12;
+      return 100 - 10 * std::hypot(rho, z - 14);
+    },
+    {{41, 41, 29}}, {{1.0, 1.0, 1.0}});
+}
+
+/// A hollow ball: intensity 100 between radii 6 and 12 about (16, 16, 16),
+/// falling off linearly (20 per unit) on either side; level 90 is the shell
+/// between radii 5.5 and 12.5.
+Voxel_image_3 hollow_ball_image()
+{
+  return gray_image(
+    [](double x, double y, double z) {
+      const double r = std::sqrt((x - 16) * (x - 16) + (y - 16) * (y - 16) + (z - 16) * (z - 16));
+      return 100 - 20 * std::max({0.0, 6 - r, r - 12});
+    },
+    {{33, 33, 33}}, {{1.0, 1.0, 1.1}});
+}
+
+Image_segmentation_options threshold_options(double t, const char* method = "marching")
+{
+  Image_segmentation_options o;
+  o.threshold = t;
+  o.method = method;
+  return o;
+}
+
+} // namespace
+
+TEST(ImageIsoSurface, GrayVerticesLieOnTheTrilinearLevel)
+{
+  const Voxel_image_3 im = torus_gray_image();
+  Image_segmentation_report r;
+  // 60.5: no sample is at the level (a crossing at a sample is kept 1% of the edge from it)
+  const internal::Organ organ = internal::prepare_organ(im, threshold_options(60.5), r);
+  ASSERT_FALSE(organ.volume.intensity.empty());
+  std::vector<internal::Volume_kernel::Point_3> points;
+  std::vector<std::array<std::size_t, 3>> triangles;
+  internal::marching_tetrahedra(organ.volume, points, triangles);
+  ASSERT_GT(points.size(), 1000u);
+  const internal::Field_sampler f(organ.volume, organ.volume.intensity);
+  // the trilinear interpolant, not the linear one of each tet: exact up to
+  // bisection, but for crossings within 1% of an edge from a sample, kept
+  // there (a triangle must not degenerate): off by at most 1% of an edge
+  std::size_t exact = 0;
+  double worst = 0;
+  for(const auto& p : points)
+  {
+    std::array<double, 3> g;
+    const double r = std::abs(f(p, g) - 60.5);
+    exact += r < 1e-6;
+    worst = std::max(worst, r / std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+  }
+  EXPECT_GT(double(exact), 0.95 * double(points.size()));
+  EXPECT_LT(worst, 0.015); // voxels (unit spacing)
+  // and the vertices are near the torus itself (the samples are exact, the
+  // interpolant between them is not: within a fraction of a voxel)
+  double far = 0;
+  for(const auto& p : points)
+    far = std::max(far, std::abs(std::hypot(std::hypot(p.x() - 20, p.y() - 20) - 12, p.z() - 14) - 3.95));
+  EXPECT_LT(far, 0.25);
+}
+
+TEST(ImageIsoSurface, AnyGenusThroughMarchingAndTheBalloonNamesIt)
+{
+  const Voxel_image_3 im = torus_gray_image();
+  std::string msg;
+  EXPECT_EQ(error_kind([&] { segment_image(im, threshold_options(60, "balloon")); }, &msg),
+            Input_error_kind::invalid_parameter);
+  EXPECT_NE(msg.find("not genus 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--segmentation marching"), std::string::npos) << msg;
+
+  Image_segmentation_report r;
+  const Surface_mesh_3 sm = segment_image(im, threshold_options(60, "auto"), &r);
+  EXPECT_EQ(r.method, "marching");
+  ASSERT_FALSE(r.notices.empty());
+  EXPECT_NE(r.notices[0].find("the marching iso-surface is used"), std::string::npos) << r.notices[0];
+  EXPECT_TRUE(CGAL::is_closed(sm));
+  EXPECT_FALSE(PMP::does_self_intersect(sm));
+  EXPECT_EQ(euler_of(sm), 0); // genus 1
+  EXPECT_GT(r.iso.edge_length, 0); // remeshed
+  EXPECT_LT(r.iso.max_vertex_distance, 1e-3);
+  const Segmentation_measures m = measure_segmentation(sm, im, threshold_options(60));
+  const double exact = 2 * CGAL_PI * CGAL_PI * 12 * 16; // 2 pi^2 R r^2
+  EXPECT_NEAR(m.reference_volume, exact, 0.02 * exact);
+  EXPECT_NEAR(m.volume, m.reference_volume, 0.02 * m.reference_volume);
+  EXPECT_LE(m.hausdorff_voxels, 1.0) << m.surface_to_label << " " << m.label_to_surface;
+  EXPECT_GE(m.min_angle, 10.0);
+}
+
+TEST(ImageIsoSurface, NestedShellsAreKeptAndOrientedByDepth)
+{
+  const Voxel_image_3 im = hollow_ball_image();
+  Image_segmentation_report r;
+  const Surface_mesh_3 sm = segment_image(im, threshold_options(90), &r);
+  std::vector<std::size_t> component(num_faces(sm));
+  EXPECT_EQ(PMP::connected_components(sm, CGAL::make_property_map(component)), 2u);
+  const double exact = 4.0 / 3.0 * CGAL_PI * (12.5 * 12.5 * 12.5 - 5.5 * 5.5 * 5.5);
+  const double volume = PMP::volume(sm); // the inner shell faces into the cavity: outer minus inner
+  EXPECT_NEAR(volume, exact, 0.02 * exact);
+  bool nested_notice = false;
+  for(const std::string& n : r.notices)
+    nested_notice |= n.find("inside another") != std::string::npos;
+  EXPECT_TRUE(nested_notice);
+
+  // the Space-Disassembling mesh of it has the cavity empty
+  Space_disassembling_options so;
+  so.granularity = 12;
+  const Mesh_result_3<> result = space_disassembling_mesh_3(sm, so);
+  ASSERT_EQ(result.status, Mesh_status::success);
+  EXPECT_TRUE(check_validity(result.mesh).is_valid());
+  for(const auto& t : result.mesh.cells)
+  {
+    double c[3] = {0, 0, 0};
+    for(auto v : t)
+    {
+      c[0] += result.mesh.points[v].x() / 4, c[1] += result.mesh.points[v].y() / 4, c[2] += result.mesh.points[v].z() / 4;
+    }
+    EXPECT_GT(std::sqrt((c[0] - 16) * (c[0] - 16) + (c[1] - 16) * (c[1] - 16) + (c[2] - 16) * (c[2] - 16)), 5.0);
+  }
+}
+
+TEST(ImageIsoSurface, SpecksAreDroppedWithANotice)
+{
+  const Voxel_image_3 im = gray_image(
+    [](double x, double y, double z) {
+      const double big = 10 - std::sqrt((x - 12) * (x - 12) + (y - 12) * (y - 12) + (z - 12) * (z - 12));
+      const double speck = 0.8 - std::sqrt((x - 27) * (x - 27) + (y - 27) * (y - 27) + (z - 27) * (z - 27));
+      return std::max(big, speck);
+    },
+    {{31, 31, 31}}, {{1, 1, 1}});
+  Image_segmentation_report r;
+  const Surface_mesh_3 sm = segment_image(im, threshold_options(0), &r);
+  EXPECT_EQ(r.iso.components, 2u);
+  EXPECT_EQ(r.iso.dropped_components, 1u);
+  std::vector<std::size_t> component(num_faces(sm));
+  EXPECT_EQ(PMP::connected_components(sm, CGAL::make_property_map(component)), 1u);
+  bool noticed = false;
+  for(const std::string& n : r.notices)
+    noticed |= n.find("were dropped") != std::string::npos;
+  EXPECT_TRUE(noticed);
+  Image_segmentation_options keep = threshold_options(0);
+  keep.min_component_voxels = 0;
+  Image_segmentation_report rk;
+  const Surface_mesh_3 both = segment_image(im, keep, &rk);
+  EXPECT_EQ(rk.iso.dropped_components, 0u);
+  std::vector<std::size_t> c2(num_faces(both));
+  EXPECT_EQ(PMP::connected_components(both, CGAL::make_property_map(c2)), 2u);
+}
+
+TEST(ImageIsoSurface, ListLabelsGivesVoxelsComponentsShellsAndGenus)
+{
+  Voxel_image_3 im = ellipsoid_image({{3, 3, 3}}, 1); // label 1: a ball about voxel (21.5, 19.5, 14.5)
+  for(std::size_t k = 0; k < im.dims[2]; ++k)
+    for(std::size_t j = 0; j < im.dims[1]; ++j)
+      for(std::size_t i = 0; i < im.dims[0]; ++i)
+      {
+        const double x = double(i), y = double(j), z = double(k);
+        const double rho = std::hypot(x - 33, y - 29) - 6;
+        if(rho * rho + (z - 15) * (z - 15) <= 6.25)
+          im.values[im.index(i, j, k)] = 2; // label 2: a torus
+        const double r = std::sqrt((x - 8) * (x - 8) + (y - 30) * (y - 30) + (z - 15) * (z - 15));
+        if(r <= 6 && r >= 3)
+          im.values[im.index(i, j, k)] = 3; // label 3: a hollow ball
+        if((i == 2 || i == 41) && j == 2 && k == 2)
+          im.values[im.index(i, j, k)] = 4; // label 4: two single voxels
+      }
+  const std::vector<Image_selection_summary> labels = list_labels(im);
+  ASSERT_EQ(labels.size(), 4u);
+  EXPECT_EQ(labels[0].selection, "label 1");
+  EXPECT_EQ(labels[0].genus, 0);
+  EXPECT_EQ(labels[0].shells, 1u);
+  EXPECT_EQ(labels[1].genus, 1);
+  EXPECT_EQ(labels[1].components, 1u);
+  EXPECT_EQ(labels[1].euler_characteristic, 0);
+  EXPECT_EQ(labels[2].shells, 2u);
+  EXPECT_EQ(labels[2].components, 1u);
+  EXPECT_EQ(labels[2].euler_characteristic, 2); // one cavity
+  EXPECT_EQ(labels[3].voxels, 2u);
+  EXPECT_EQ(labels[3].components, 2u);
+  EXPECT_EQ(labels[3].shells, 2u);
+  std::size_t total = 0;
+  for(float v : im.values)
+    total += v == 2;
+  EXPECT_EQ(labels[1].voxels, total);
+  std::string msg;
+  EXPECT_EQ(error_kind([&] { list_labels(torus_gray_image()); }, &msg), Input_error_kind::invalid_parameter);
+  EXPECT_NE(msg.find("not labels"), std::string::npos) << msg;
+  const Image_selection_summary t = summarize_selection(torus_gray_image(), threshold_options(60));
+  EXPECT_EQ(t.genus, 1);
+  EXPECT_EQ(t.shells, 1u);
+}
+
+// The skull of issue 17: CGAL's skull_2.9.inr (64^3 float32, voxels of
+// 3.94 x 3.94 x 3.65 mm) at the iso-value 2.9, as CGAL's Mesh_3 example takes it.
+TEST(ImageIsoSurface, SkullIsoSurfaceAndSpaceDisassemblingFromTheImage)
+{
+  const std::string path = RD_DATA_DIR "/images/skull_2.9.inr";
+  if(!fs::exists(path))
+    GTEST_SKIP() << path << " is missing (install libcgal-demo)";
+  const Voxel_image_3 im = read_image(path);
+  Image_segmentation_options o = threshold_options(2.9, "auto");
+  Image_segmentation_report r;
+  const Surface_mesh_3 sm = segment_image(im, o, &r);
+  EXPECT_EQ(r.method, "marching");
+  EXPECT_EQ(r.euler_characteristic, 0);
+  EXPECT_TRUE(CGAL::is_closed(sm));
+  EXPECT_FALSE(PMP::does_self_intersect(sm));
+  EXPECT_EQ(euler_of(sm), -4); // one shell of genus 3
+  const Segmentation_measures m = measure_segmentation(sm, im, o);
+  RecordProperty("hausdorff_voxels", std::to_string(m.hausdorff_voxels));
+  RecordProperty("volume_error", std::to_string(m.volume_error));
+  EXPECT_LE(std::abs(m.volume_error), 0.02) << m.volume << " vs " << m.reference_volume;
+  EXPECT_LE(m.hausdorff_voxels, 1.0) << m.surface_to_label << " " << m.label_to_surface;
+  // the reference volume is the trilinear one, not the voxels' (they differ by 2.7% here)
+  EXPECT_GT(std::abs(m.reference_volume - m.label_volume), 0.01 * m.label_volume);
+
+  // Space-Disassembling straight from the image and on the iso-surface: both embedded
+  Space_disassembling_options so;
+  so.granularity = 20;
+  const auto oracle = make_image_inside_oracle_3(im, o);
+  const Mesh_result_3<> direct = space_disassembling_mesh_3_with_oracle(oracle, so);
+  ASSERT_EQ(direct.status, Mesh_status::success);
+  EXPECT_TRUE(check_validity(direct.mesh).is_valid());
+  const Mesh_result_3<> on_surface = space_disassembling_mesh_3(sm, so);
+  ASSERT_EQ(on_surface.status, Mesh_status::success);
+  EXPECT_TRUE(check_validity(on_surface.mesh).is_valid());
+  double v_direct = 0, v_surface = 0;
+  for(const auto& t : direct.mesh.cells)
+    v_direct += CGAL::volume(direct.mesh.points[t[0]], direct.mesh.points[t[1]], direct.mesh.points[t[2]],
+                             direct.mesh.points[t[3]]);
+  for(const auto& t : on_surface.mesh.cells)
+    v_surface += CGAL::volume(on_surface.mesh.points[t[0]], on_surface.mesh.points[t[1]],
+                              on_surface.mesh.points[t[2]], on_surface.mesh.points[t[3]]);
+  RecordProperty("space_from_image_volume_error", std::to_string(v_direct / m.reference_volume - 1));
+  RecordProperty("space_on_surface_volume_error", std::to_string(v_surface / m.reference_volume - 1));
+  EXPECT_NEAR(v_surface, m.reference_volume, 0.02 * m.reference_volume); // it fits the surface's volume
+  EXPECT_NEAR(v_direct, m.reference_volume, 0.05 * m.reference_volume);  // no volume fit without a surface
+}
+
+// The skull at 3.3: thin plates whose two sheets come within a fraction of a
+// voxel, where remeshing makes the surface cross itself; the marching
+// triangles there are kept, the rest is remeshed, and the user is told.
+TEST(ImageIsoSurface, ThinPartsKeepTheirMarchingTriangles)
+{
+  const std::string path = RD_DATA_DIR "/images/skull_2.9.inr";
+  if(!fs::exists(path))
+    GTEST_SKIP() << path << " is missing (install libcgal-demo)";
+  const Voxel_image_3 im = read_image(path);
+  Image_segmentation_report r;
+  const Surface_mesh_3 sm = segment_image(im, threshold_options(3.3), &r);
+  EXPECT_GT(r.iso.edge_length, 0); // a remeshing was kept
+  EXPECT_GT(r.iso.kept_faces, 0u);
+  EXPECT_LT(r.iso.kept_faces, num_faces(sm) / 4);
+  EXPECT_TRUE(CGAL::is_closed(sm));
+  EXPECT_FALSE(PMP::does_self_intersect(sm));
+  EXPECT_LT(r.iso.max_vertex_distance, 0.05); // the kept marching vertices: within 1% of an edge
+  bool told = false;
+  for(const std::string& n : r.notices)
+    told |= n.find("marching triangles near thin parts are kept") != std::string::npos;
+  EXPECT_TRUE(told);
+}
+
+// An organ of four voxels (as in CGAL's 420.inr): thinner than the
+// balloon's smoothing everywhere, so the balloon refuses it by name, auto
+// takes the iso-surface, and that surface (its one component, under the
+// speck size, is kept: it is the organ) meshes.
+TEST(ImageIsoSurface, TinyOrganFallsToMarching)
+{
+  Voxel_image_3 im;
+  im.name = "'tiny'";
+  im.dims = {{6, 6, 6}};
+  im.spacing = {{1, 1, 1}};
+  im.origin = {{0, 0, 0}};
+  im.voxel_type = "uint8";
+  im.values.assign(im.size(), 0);
+  for(std::size_t j = 2; j < 4; ++j)
+    for(std::size_t i = 2; i < 4; ++i)
+      im.values[im.index(i, j, 2)] = 4;
+  std::string msg;
+  Image_segmentation_options o = label_options(4);
+  EXPECT_EQ(error_kind([&] { segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
+  EXPECT_NE(msg.find("thinner than the balloon's smoothing"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--segmentation marching"), std::string::npos) << msg;
+  o.method = "auto";
+  Image_segmentation_report r;
+  const Surface_mesh_3 sm = segment_image(im, o, &r);
+  EXPECT_EQ(r.method, "marching");
+  EXPECT_EQ(r.iso.dropped_components, 0u);
+  EXPECT_TRUE(CGAL::is_closed(sm));
+  EXPECT_EQ(euler_of(sm), 2);
+  Space_disassembling_options so;
+  so.granularity = 5;
+  const Mesh_result_3<> result = space_disassembling_mesh_3(sm, so);
+  ASSERT_EQ(result.status, Mesh_status::success);
+  EXPECT_TRUE(check_validity(result.mesh).is_valid());
 }

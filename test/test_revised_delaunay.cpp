@@ -5,6 +5,7 @@
 #include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/revised_delaunay_mesh_3.h>
+#include <RevisedDelaunay/surface_from_image.h>
 #include <RevisedDelaunay/traditional_delaunay_mesh_3.h>
 
 #include "test_support.h"
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
 
 using namespace RevisedDelaunay;
@@ -101,7 +103,7 @@ TEST(RevisedDelaunay, ExactCubicLatticeInsertsEveryKeptPoint)
 
 // Done-when properties on a closed surface with well shaped triangles.
 void expect_conforming_boundary(const std::string& name, const Surface_mesh_3& s, int g, double min_dihedral,
-                                std::size_t max_below_5 = std::size_t(-1))
+                                std::size_t max_below_5 = std::size_t(-1), Tetrahedral_mesh_3<>* mesh = nullptr)
 {
   SCOPED_TRACE(name + " g=" + std::to_string(g));
   Revised_delaunay_options o;
@@ -134,12 +136,69 @@ void expect_conforming_boundary(const std::string& name, const Surface_mesh_3& s
   }
   EXPECT_EQ(untagged, 0u);
   EXPECT_EQ(steiner_on_surface, 0u);
+  if(mesh)
+    *mesh = r.mesh;
 }
 
 void expect_conforming_boundary(const std::string& name, int g, double min_dihedral,
                                 std::size_t max_below_5 = std::size_t(-1))
 {
   expect_conforming_boundary(name, surface(name), g, min_dihedral, max_below_5);
+}
+
+// A hollow ball (test/data/hollow_sphere.off: icospheres of radius 1 and 0.5,
+// both stored outward): the inner shell is turned to face its cavity, both
+// shells are kept facet for facet, and no tet is in the cavity.
+TEST(RevisedDelaunay, HollowSphereKeepsBothShellsAndAnEmptyCavity)
+{
+  Surface_input_report in;
+  const Surface_mesh_3 s = read_surface(RD_TEST_DATA_DIR "/hollow_sphere.off", {}, &in);
+  EXPECT_EQ(in.nested_components, 1u);
+  EXPECT_TRUE(in.orientation_flipped);
+  Tetrahedral_mesh_3<> revised;
+  expect_conforming_boundary("hollow_sphere", s, 10, 5.0, 0, &revised);
+  const auto no_tet_in_the_cavity = [](const Tetrahedral_mesh_3<>& m) {
+    std::size_t inside = 0;
+    for(const auto& t : m.cells)
+    {
+      const auto c = CGAL::centroid(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+      inside += (c - CGAL::ORIGIN).squared_length() < 0.45 * 0.45;
+    }
+    return inside == 0;
+  };
+  EXPECT_TRUE(no_tet_in_the_cavity(revised));
+  Traditional_delaunay_options to;
+  to.drop_outside_tets = true;
+  const auto t = traditional_delaunay_mesh_3(s, to);
+  EXPECT_TRUE(check_validity(t.mesh).is_valid());
+  EXPECT_TRUE(no_tet_in_the_cavity(t.mesh));
+}
+
+// The skull of issue 17 (CGAL's skull_2.9.inr at 2.9): the iso-surface of a
+// genus-3 bone, meshed at g = 20 facet for facet with no tet under 5 degrees,
+// and its volume within 2% of the one inside the trilinear iso-surface.
+TEST(RevisedDelaunay, SkullFromTheImageKeepsTheIsoSurface)
+{
+  const std::string path = RD_DATA_DIR "/images/skull_2.9.inr";
+  if(!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " is missing (install libcgal-demo)";
+  const Voxel_image_3 im = read_image(path);
+  Image_segmentation_options so;
+  so.threshold = 2.9;
+  so.method = "auto";
+  const Surface_mesh_3 s = segment_image(im, so);
+  EXPECT_EQ(long(num_vertices(s)) - long(num_edges(s)) + long(num_faces(s)), -4); // one shell of genus 3
+  Tetrahedral_mesh_3<> mesh;
+  expect_conforming_boundary("skull", s, 20, 5.0, 0, &mesh);
+  double volume = 0;
+  for(const auto& t : mesh.cells)
+    volume += CGAL::volume(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+  const Segmentation_measures m = measure_segmentation(s, im, so, 0);
+  Image_segmentation_options marching = so;
+  marching.method = "marching";
+  Image_segmentation_report rr;
+  const double reference = internal::trilinear_inside_volume(internal::prepare_organ(im, marching, rr).volume);
+  EXPECT_NEAR(volume, reference, 0.02 * reference) << "surface volume " << m.volume;
 }
 
 TEST(RevisedDelaunay, SphereKeepsTheSurfaceFacetForFacet) { expect_conforming_boundary("sphere", 10, 10.0); }

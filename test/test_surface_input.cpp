@@ -187,8 +187,7 @@ INSTANTIATE_TEST_SUITE_P(all, Surface_errors,
     Error_case{"nonmanifold_edge.off", K::non_manifold, {"non-manifold", "edge (0,1) is shared by 4 faces"}},
     Error_case{"nonmanifold_vertex.off", K::non_manifold, {"vertex 0 is non-manifold", "2 separate fans"}},
     Error_case{"self_intersecting.off", K::self_intersecting, {"self-intersecting", "pairs of faces intersect (e.g. faces"}},
-    Error_case{"intersecting_tets.off", K::overlapping_components, {"overlapping components", "components 0 and 1 intersect"}},
-    Error_case{"nested_cubes.off", K::overlapping_components, {"overlapping components", "component 1 lies inside component 0"}}),
+    Error_case{"intersecting_tets.off", K::overlapping_components, {"overlapping components", "components 0 and 1 intersect"}}),
   [](const auto& info) {
     std::string n = info.param.file;
     std::replace(n.begin(), n.end(), '.', '_');
@@ -232,6 +231,26 @@ TEST(Surface_input, only_the_inward_component_is_flipped)
   EXPECT_NE(report.notices[0].find("1 component was oriented inward; reversed 12 faces"), std::string::npos)
     << report.notices[0];
   EXPECT_NEAR(PMP::volume(sm), 2.0, 1e-12); // both unit cubes count positively
+}
+
+// A cavity: the inner shell is turned to face into it (by its nesting
+// depth), so that the volume is the solid between the shells.
+TEST(Surface_input, a_nested_shell_is_a_cavity_oriented_by_its_depth)
+{
+  RD::Surface_input_report report;
+  const RD::Surface_mesh_3 sm = RD::read_surface(test_file("nested_cubes.off"), {}, &report);
+  EXPECT_TRUE(CGAL::is_closed(sm));
+  EXPECT_EQ(report.nested_components, 1u);
+  EXPECT_TRUE(report.orientation_flipped);
+  ASSERT_EQ(report.notices.size(), 2u);
+  EXPECT_NE(report.notices[0].find("1 component lies inside another"), std::string::npos) << report.notices[0];
+  EXPECT_NE(report.notices[1].find("1 inner shell faces into its cavity"), std::string::npos) << report.notices[1];
+  const double big = std::abs(PMP::volume(sm)); // before: big plus small; after: big minus small
+  RD::Surface_input_report again;
+  const RD::Surface_mesh_3 twice = [&] { RD::Surface_mesh_3 c = sm; RD::check_and_prepare_surface(c, {}, &again); return c; }();
+  EXPECT_FALSE(again.orientation_flipped); // already oriented by depth
+  EXPECT_NEAR(PMP::volume(twice), big, 1e-12);
+  EXPECT_NEAR(PMP::volume(sm), 27.0 - 1.0, 1e-12); // cubes of edge 3 and 1
 }
 
 TEST(Surface_input, inconsistently_oriented_face_is_reversed)

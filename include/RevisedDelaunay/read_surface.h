@@ -1,7 +1,8 @@
 // Checked surface input: reads OFF, OBJ, STL and PLY files (or takes any CGAL
-// face graph) and returns a closed, manifold, outward-oriented triangle
-// surface without self-intersections, or throws an Input_error naming what is
-// wrong and where.
+// face graph) and returns a closed, manifold triangle surface without
+// self-intersections, each shell oriented by its nesting (outward; a cavity's
+// shell into the cavity), or throws an Input_error naming what is wrong and
+// where.
 #ifndef REVISED_DELAUNAY_READ_SURFACE_H
 #define REVISED_DELAUNAY_READ_SURFACE_H
 
@@ -58,7 +59,8 @@ struct Surface_input_report
 {
   std::vector<std::string> notices;
   std::size_t polygons_triangulated = 0; ///< input faces with more than three vertices
-  bool orientation_flipped = false;      ///< some component was inward and has been reversed
+  bool orientation_flipped = false;      ///< some component was against its nesting and has been reversed
+  std::size_t nested_components = 0;     ///< components inside another (cavities' shells, islands in them)
   std::size_t holes_filled = 0, faces_added = 0, vertices_added = 0; ///< by `repair`
 };
 
@@ -471,50 +473,60 @@ Surface_mesh_3 prepare_from_soup(PointRange& points, PolygonRange& polygons,
     sm, CGAL::make_property_map(component));
   check_self_intersections(sm, component, label + (report.holes_filled != 0 ? " (after repair)" : ""));
 
-  // Orientation per component; nested components are rejected (a cavity or a
-  // solid inside a solid is not a single organ surface).
-  std::vector<bool> outward;
+  // Orientation per component by its nesting depth: a shell at an even depth
+  // bounds the solid from outside (normals out), one at an odd depth bounds
+  // a cavity (normals into the cavity), so that the solid is on the inner
+  // side of every facet: a hollow organ, a void in a bone, an island in it.
+  std::vector<bool> outward, wanted;
+  std::vector<std::size_t> levels(nb_components, 0);
   if(nb_components == 1)
     outward.push_back(PMP::is_outward_oriented(sm));
   else
   {
-    std::vector<std::size_t> volume(num_faces(sm)), levels;
-    std::vector<std::vector<std::size_t>> inclusions;
+    std::vector<std::size_t> volume(num_faces(sm));
     PMP::volume_connected_components(
       sm, CGAL::make_property_map(volume),
       CGAL::parameters::face_connected_component_map(CGAL::make_property_map(component))
         .nesting_levels(std::ref(levels))
-        .is_cc_outward_oriented(std::ref(outward))
-        .volume_inclusions(std::ref(inclusions)));
-    for(std::size_t c = 0; c < nb_components; ++c)
-      if(levels[c] != 0)
-      {
-        // volume_inclusions[c] lists the components first met going out of c
-        const std::string outer = (c < inclusions.size() && !inclusions[c].empty())
-                                    ? "component " + std::to_string(inclusions[c].front())
-                                    : std::string("another component");
-        throw Input_error(Input_error_kind::overlapping_components,
-                          label + " has overlapping components: component " + std::to_string(c) +
-                            " lies inside " + outer);
-      }
+        .is_cc_outward_oriented(std::ref(outward)));
   }
-  std::vector<Surface_mesh_3::Face_index> to_reverse;
-  std::size_t flipped_components = 0;
+  std::size_t nested = 0;
   for(std::size_t c = 0; c < nb_components; ++c)
-    flipped_components += !outward[c];
+  {
+    wanted.push_back(levels[c] % 2 == 0);
+    nested += levels[c] != 0;
+  }
+  report.nested_components = nested;
+  std::vector<Surface_mesh_3::Face_index> to_reverse;
+  std::size_t flipped_components = 0, flipped_inner = 0;
+  for(std::size_t c = 0; c < nb_components; ++c)
+    if(outward[c] != wanted[c])
+    {
+      ++flipped_components;
+      flipped_inner += levels[c] != 0;
+    }
+  if(nested != 0)
+    report.notices.push_back(label + ": " + plural(nested, "component lies", "components lie") +
+                             " inside another (a cavity, or a solid in one): meshed as the solid between the shells");
   if(flipped_components != 0)
   {
     for(auto f : faces(sm))
-      if(!outward[component[std::size_t(f)]])
+      if(outward[component[std::size_t(f)]] != wanted[component[std::size_t(f)]])
         to_reverse.push_back(f);
     PMP::reverse_face_orientations(to_reverse, sm);
     report.orientation_flipped = true;
-    report.notices.push_back(
-      label + ": " +
-      (nb_components == 1 ? std::string("the surface was oriented inward")
-                          : plural(flipped_components, "component was", "components were") +
-                              " oriented inward") +
-      "; reversed " + plural(to_reverse.size(), "face", "faces") + " to face outward");
+    std::string what;
+    if(nb_components == 1)
+      what = "the surface was oriented inward";
+    else
+    {
+      what = plural(flipped_components, "component was", "components were") +
+             (flipped_inner == 0 ? std::string(" oriented inward")
+                                 : " oriented against its nesting (" +
+                                     plural(flipped_inner, "inner shell faces", "inner shells face") +
+                                     " into its cavity)");
+    }
+    report.notices.push_back(label + ": " + what + "; reversed " + plural(to_reverse.size(), "face", "faces"));
   }
   return sm;
 }
@@ -523,7 +535,8 @@ Surface_mesh_3 prepare_from_soup(PointRange& points, PolygonRange& polygons,
 
 /*! \brief Checks `sm` in place and makes it ready for meshing: merges
  *  duplicate vertices, drops isolated ones, triangulates polygons, fills holes
- *  if `options.repair`, and reverses inward components; each change is written
+ *  if `options.repair`, and reverses the components oriented against their
+ *  nesting (outward; a cavity's shell into it); each change is written
  *  to `report` (reset first) when it is not null.
  *  \throws Input_error naming the first problem found: empty, non-finite,
  *  degenerate faces, non-manifold, not closed, self-intersecting, overlapping

@@ -882,6 +882,15 @@ Mesh_result_3<internal::Traits_of_oracle<GT, InsideOracle>> space_disassembling_
       .run();
 }
 
+/// `space_disassembling_mesh_3_with_oracle()` without a visitor.
+template <class GT = CGAL::Default, class InsideOracle>
+Mesh_result_3<internal::Traits_of_oracle<GT, InsideOracle>>
+space_disassembling_mesh_3_with_oracle(const InsideOracle& oracle, const Space_disassembling_options& options = {})
+{
+  Default_mesher_visitor visitor;
+  return space_disassembling_mesh_3_with_oracle<GT>(oracle, options, visitor);
+}
+
 /*!
  * \brief Space-Disassembling mesh of the volume bounded by `surface`, a
  * closed triangle mesh (check it first with `prepare_surface()`).

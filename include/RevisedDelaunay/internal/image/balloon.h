@@ -6,6 +6,7 @@
 
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/Surface_mesh_3.h>
+#include <RevisedDelaunay/internal/image/iso_surface.h>
 #include <RevisedDelaunay/internal/image/label_volume.h>
 
 #include <CGAL/AABB_traits.h>
@@ -307,38 +308,6 @@ inline std::size_t improve_triangle_shapes(Surface_mesh_3& tm, double min_angle,
   return bad.size();
 }
 
-/*!
- * Grows the face set `in` (by face index) until, around every vertex, its
- * faces form at most one fan, so that the border of the patch given to
- * `PMP::isotropic_remeshing()` is not pinched at a vertex (its border walk
- * assumes it). The complement then has the same property.
- */
-inline void unpinch_face_set(const Surface_mesh_3& tm, std::vector<char>& in)
-{
-  for(bool changed = true; changed;)
-  {
-    changed = false;
-    for(auto v : vertices(tm))
-    {
-      int runs = 0;
-      bool any = false, all = true;
-      for(auto h : halfedges_around_target(halfedge(v, tm), tm))
-      {
-        const bool a = in[std::size_t(face(h, tm))] != 0;
-        const bool b = in[std::size_t(face(opposite(next(h, tm), tm), tm))] != 0; // the next face around v
-        any = any || a;
-        all = all && a;
-        runs += (a && !b);
-      }
-      if(any && !all && runs > 1)
-      {
-        for(auto fd : faces_around_target(halfedge(v, tm), tm))
-          in[std::size_t(fd)] = 1;
-        changed = true;
-      }
-    }
-  }
-}
 
 /*!
  * \brief Inflates a balloon from `center` (radius `radius`) in the field `f`

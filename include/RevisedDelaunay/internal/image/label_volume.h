@@ -1,13 +1,12 @@
 // The organ as a binary volume cropped from an image, and what the
 // segmentation needs from it: connected components, Euler characteristic,
 // distance transform, Gaussian smoothing, trilinear sampling and the
-// iso-surface at 0.5 (marching tetrahedra).
+// intensities of a gray-level organ (its iso-surface: iso_surface.h).
 #ifndef REVISED_DELAUNAY_INTERNAL_LABEL_VOLUME_H
 #define REVISED_DELAUNAY_INTERNAL_LABEL_VOLUME_H
 
 #include <RevisedDelaunay/Errors.h>
 #include <RevisedDelaunay/read_image.h>
-#include <RevisedDelaunay/internal/space_disassembling/cube_split.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -40,6 +39,11 @@ struct Label_volume
   std::array<double, 3> origin{{0, 0, 0}}; // world position of crop voxel (0,0,0)
   std::vector<std::uint8_t> mask;          // 1 inside
   std::size_t count = 0;                   // voxels inside
+  // A gray-level organ also keeps the crop's intensities and its threshold
+  // (mask = intensity >= level), so that its iso-surface is the one of the
+  // trilinear interpolant; empty for a label.
+  std::vector<float> intensity;
+  double level = 0.5;
 
   std::size_t size() const { return std::size_t(n[0] * n[1] * n[2]); }
   long id(long i, long j, long k) const { return i + n[0] * (j + n[1] * k); }
@@ -435,88 +439,6 @@ private:
   const Label_volume& m_v;
   std::vector<float> m_f;
 };
-
-/*!
- * The iso-surface at 0.5 of the binary mask, by marching tetrahedra on the
- * 5-tet split of each cube of voxel centres (the split of cube_split.h,
- * conforming between neighbours). The interpolant is piecewise linear, so
- * its level set at a value no sample takes is a closed 2-manifold; with
- * binary samples every vertex is an edge midpoint. Triangles are oriented
- * from inside to outside.
- */
-inline void marching_tetrahedra(const Label_volume& v, std::vector<Volume_kernel::Point_3>& points,
-                                std::vector<std::array<std::size_t, 3>>& triangles)
-{
-  points.clear();
-  triangles.clear();
-  std::unordered_map<std::uint64_t, std::size_t> on_edge;
-  const std::uint64_t N = std::uint64_t(v.size());
-  const auto crossing = [&](long a, long b) {
-    const std::uint64_t key = a < b ? std::uint64_t(a) * N + std::uint64_t(b) : std::uint64_t(b) * N + std::uint64_t(a);
-    const auto it = on_edge.find(key);
-    if(it != on_edge.end())
-      return it->second;
-    const auto pa = v.ijk(a), pb = v.ijk(b);
-    points.push_back(CGAL::midpoint(v.point(pa[0], pa[1], pa[2]), v.point(pb[0], pb[1], pb[2])));
-    on_edge.emplace(key, points.size() - 1);
-    return points.size() - 1;
-  };
-  const auto add = [&](std::size_t p0, std::size_t p1, std::size_t p2, const Volume_kernel::Vector_3& outward) {
-    const auto nrm = CGAL::cross_product(points[p1] - points[p0], points[p2] - points[p0]);
-    if(nrm * outward < 0)
-      std::swap(p1, p2);
-    triangles.push_back({{p0, p1, p2}});
-  };
-  for(long k = 0; k + 1 < v.n[2]; ++k)
-    for(long j = 0; j + 1 < v.n[1]; ++j)
-      for(long i = 0; i + 1 < v.n[0]; ++i)
-      {
-        long corner[8];
-        int inside = 0;
-        for(int c = 0; c < 8; ++c)
-        {
-          corner[c] = v.id(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
-          inside += v.mask[std::size_t(corner[c])];
-        }
-        if(inside == 0 || inside == 8)
-          continue;
-        for(const auto& tet : cube_five_tets(((i + j + k) & 1) != 0))
-        {
-          long in[4], out[4];
-          int ni = 0, no = 0;
-          for(int c : tet)
-            (v.mask[std::size_t(corner[c])] ? in[ni++] : out[no++]) = corner[c];
-          if(ni == 0 || no == 0)
-            continue;
-          // outward direction: from the inside corners' centroid to the outside ones'
-          Volume_kernel::Vector_3 dir = CGAL::NULL_VECTOR;
-          for(int a = 0; a < no; ++a)
-          {
-            const auto p = v.ijk(out[a]);
-            dir = dir + (v.point(p[0], p[1], p[2]) - CGAL::ORIGIN) / double(no);
-          }
-          for(int a = 0; a < ni; ++a)
-          {
-            const auto p = v.ijk(in[a]);
-            dir = dir - (v.point(p[0], p[1], p[2]) - CGAL::ORIGIN) / double(ni);
-          }
-          if(ni == 1 || no == 1)
-          {
-            const long apex = (ni == 1) ? in[0] : out[0];
-            const long* others = (ni == 1) ? out : in;
-            add(crossing(apex, others[0]), crossing(apex, others[1]), crossing(apex, others[2]), dir);
-          }
-          else
-          {
-            // quad ac, ad, bd, bc cut along ac-bd
-            const std::size_t ac = crossing(in[0], out[0]), ad = crossing(in[0], out[1]);
-            const std::size_t bd = crossing(in[1], out[1]), bc = crossing(in[1], out[0]);
-            add(ac, ad, bd, dir);
-            add(ac, bd, bc, dir);
-          }
-        }
-      }
-}
 
 } // namespace internal
 } // namespace RevisedDelaunay
