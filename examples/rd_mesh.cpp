@@ -92,6 +92,7 @@ struct Options
   std::optional<long> label;
   std::optional<double> threshold;
   std::string segmentation = "auto";
+  bool segmentation_given = false; // a surface input refuses it rather than ignore it
   std::optional<std::array<double, 3>> seed_point;
   std::string save_surface;
 };
@@ -198,7 +199,10 @@ Options parse(int argc, char** argv)
     else if(a == "--threshold")
       o.threshold = rd_cli::parse_double(a, value());
     else if(a == "--segmentation")
+    {
       o.segmentation = value();
+      o.segmentation_given = true;
+    }
     else if(a == "--save-surface")
       o.save_surface = value();
     else if(a == "--seed-point")
@@ -326,6 +330,8 @@ int main(int argc, char** argv)
         if(!o.save_surface.empty())
           throw Input_error(Input_error_kind::invalid_parameter, "--segmentation none makes no surface to save");
         image_oracle.emplace(make_image_inside_oracle_3(image, so));
+        for(const std::string& n : image_oracle->inside().notices())
+          visitor.on_notice(n);
       }
       else
       {
@@ -337,8 +343,10 @@ int main(int argc, char** argv)
     }
     else
     {
-      if(o.label || o.threshold)
-        throw Input_error(Input_error_kind::invalid_parameter, "--label and --threshold apply to images only");
+      if(o.label || o.threshold || o.segmentation_given || o.seed_point)
+        throw Input_error(Input_error_kind::invalid_parameter,
+                          "--label, --threshold, --segmentation and --seed-point apply to images only, and " +
+                            o.input + " is a surface");
       surface = read_surface(o.input, in_options, &in_report);
       visitor.on_stage_end("read surface", timer.time());
       for(const std::string& n : in_report.notices)

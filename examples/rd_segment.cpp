@@ -18,9 +18,10 @@ namespace {
 
 const char* usage =
     "usage: rd_segment IMAGE (--label L | --threshold T | --window LO,HI) [options]\n"
-    "       rd_segment IMAGE --list-labels [--threshold T]\n"
+    "       rd_segment IMAGE --list-labels [--label L | --threshold T | --window LO,HI]\n"
     "  IMAGE              .inr, .inr.gz, .hdr/.img (Analyze), .nii, .nii.gz (NIfTI, if built with it)\n"
-    "  --list-labels      each label with its voxels, components, shells and genus (a gray image:\n"
+    "  --list-labels      each label (or the one selection given) with its voxels, components, shells\n"
+    "                     and genus (a gray image:\n"
     "                     its intensity range, and these figures for --threshold T)\n"
     "  --method M         balloon | marching | auto   (default: balloon; auto: marching when the\n"
     "                     organ is not genus 0)\n"
@@ -159,7 +160,9 @@ int main(int argc, char** argv)
     if(list)
     {
       std::vector<Image_selection_summary> rows;
-      if(image.integral)
+      if(image.integral && (o.label || o.threshold || o.window))
+        rows.push_back(summarize_selection(image, o)); // the one selection asked for
+      else if(image.integral)
         rows = list_labels(image);
       else
       {

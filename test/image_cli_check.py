@@ -63,6 +63,9 @@ assert "inner shell faces into its cavity" in p.stderr, p.stderr
 p = run([rd_segment, liver, "--list-labels", "--quiet"])
 rows = [l for l in p.stdout.splitlines() if l.startswith("| label")]
 assert [l.split("|")[1].split()[1] for l in rows] == ["84", "85", "127", "255"], p.stdout
+p = run([rd_segment, liver, "--list-labels", "--label", "127", "--quiet"])
+rows = [l for l in p.stdout.splitlines() if l.startswith("| label")]
+assert [l.split("|")[1].split()[1] for l in rows] == ["127"], p.stdout
 p = run([rd_segment, skull, "--list-labels", "--threshold", "2.9", "--quiet"])
 assert "intensities from" in p.stdout, p.stdout
 row = [l for l in p.stdout.splitlines() if l.startswith("| intensity >= 2.9")]

@@ -38,6 +38,10 @@ foreach(algorithm revised space traditional)
     "out of the supported coordinate range: its bounding box's longest side 1e-200 is below 1e-50"
     ${d}/tet_1e-200.off --algorithm ${algorithm})
 endforeach()
+# Image-only options given with a surface are refused, not ignored.
+rd_mesh_expect_failure(segmentation_on_a_surface "--segmentation and --seed-point apply to images only.*is a surface"
+                       ${d}/cube.off --segmentation marching)
+rd_mesh_expect_failure(threshold_on_a_surface "apply to images only" ${d}/cube.off --threshold 2)
 rd_mesh_expect_failure_code(remesh_iterations_zero 2 "--remesh-iterations must be in" ${d}/cube.off --algorithm revised
                        --surface remesh --remesh-iterations 0)
 

@@ -155,6 +155,33 @@ double min_dihedral_deg(const Mesh& m)
   return d;
 }
 
+/// The smallest altitude of any tet (3V over its largest face area).
+double min_altitude(const Mesh& x)
+{
+  double h = 1e300;
+  for(const auto& c : x.cells)
+  {
+    const auto& a = x.points[c[0]];
+    const double six_v = CGAL::determinant(x.points[c[1]] - a, x.points[c[2]] - a, x.points[c[3]] - a);
+    double largest = 0;
+    for(int i = 0; i < 4; ++i)
+      largest = std::max(largest, std::sqrt(CGAL::cross_product(x.points[c[(i + 2) % 4]] - x.points[c[(i + 1) % 4]],
+                                                                x.points[c[(i + 3) % 4]] - x.points[c[(i + 1) % 4]])
+                                                .squared_length()));
+    h = std::min(h, six_v / largest);
+  }
+  return h;
+}
+
+/// Every operation off: a test turns on the one it checks.
+Sliver_options operations_off()
+{
+  Sliver_options o;
+  o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = o.collapses = false;
+  o.flips = o.anchor_boundary_vertices = o.thicken_boundary_ears = false;
+  return o;
+}
+
 /// A mesh from points and cells (oriented positively here).
 Mesh make_mesh(const std::vector<Point>& pts, std::vector<Mesh::Cell> cells)
 {
@@ -514,26 +541,10 @@ TEST(SliverAnchoring, BoundaryVerticesGetAnInteriorNeighbour)
         return true;
     return false;
   };
-  auto min_altitude = [](const Mesh& x) {
-    double h = 1e300;
-    for(const auto& c : x.cells)
-    {
-      const auto& a = x.points[c[0]];
-      const double six_v = CGAL::determinant(x.points[c[1]] - a, x.points[c[2]] - a, x.points[c[3]] - a);
-      double largest = 0;
-      for(int i = 0; i < 4; ++i)
-        largest = std::max(largest, std::sqrt(CGAL::cross_product(x.points[c[(i + 2) % 4]] - x.points[c[(i + 1) % 4]],
-                                                                  x.points[c[(i + 3) % 4]] - x.points[c[(i + 1) % 4]])
-                                                  .squared_length()));
-      h = std::min(h, six_v / largest);
-    }
-    return h;
-  };
   ASSERT_FALSE(neighbours_inside(m, 5));
   const double altitude_before = min_altitude(m), angle_before = min_dihedral_deg(m);
-  Sliver_options o;
-  o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = o.collapses = false;
-  o.flips = false; // the anchoring alone
+  Sliver_options o = operations_off();
+  o.anchor_boundary_vertices = true; // the anchoring alone
   const auto r = check_elimination(m, o);
   EXPECT_EQ(r.anchored_vertices, 1u);
   EXPECT_EQ(r.unanchored_vertices, 0u);
@@ -549,4 +560,35 @@ TEST(SliverAnchoring, BoundaryVerticesGetAnInteriorNeighbour)
   const auto off = check_elimination(same, o);
   EXPECT_EQ(off.anchored_vertices, 0u);
   EXPECT_FALSE(neighbours_inside(same, 5));
+}
+
+TEST(SliverEars, ThinEarsAreReFilledThicker)
+{
+  // A roof: the ear (a, b, c, d) under the ridge ab has its two faces abc
+  // and abd on the boundary and is a fifth as thick as they are; two tets
+  // under it reach down to e. The ear's thickness is what an explicit time
+  // step would see; the step re-fills the three as a cone from an interior
+  // point, keeping the six boundary facets.
+  const std::vector<Point> pts = {{0, 0, 0.05}, {1, 0, 0.05}, {0.5, 0.5, 0}, {0.5, -0.5, 0}, {0.5, 0, -0.5}};
+  const std::vector<Mesh::Cell> cells = {{0, 1, 2, 3}, {0, 2, 3, 4}, {1, 2, 3, 4}};
+  Mesh m = make_mesh(pts, cells);
+  ASSERT_EQ(m.boundary.size(), 6u);
+  const double altitude_before = min_altitude(m);
+  ASSERT_LT(altitude_before, 0.2 * 0.5025); // the faces' smallest altitude: 0.5025
+  Sliver_options o = operations_off();
+  o.thicken_boundary_ears = true; // the ears alone
+  const auto r = check_elimination(m, o);
+  EXPECT_EQ(r.thickened_ears, 1u);
+  EXPECT_EQ(r.thin_ears_left, 0u);
+  EXPECT_EQ(r.steiner_points, 1u);
+  EXPECT_EQ(m.cells.size(), 6u); // one tet per boundary facet
+  EXPECT_GT(min_altitude(m), 1.2 * altitude_before); // 0.0995 -> 0.121
+
+  // Off, nothing changes.
+  Mesh same = make_mesh(pts, cells);
+  o.thicken_boundary_ears = false;
+  const auto off = check_elimination(same, o);
+  EXPECT_EQ(off.thickened_ears, 0u);
+  EXPECT_EQ(same.cells.size(), 3u);
+  EXPECT_EQ(min_altitude(same), altitude_before);
 }

@@ -68,6 +68,26 @@ Voxel_image_3 ellipsoid_image(const std::array<double, 3>& axes, float label)
   return im;
 }
 
+/// A labelled image with origin (1, 2, 3): `label` in the voxels of the index
+/// box [lo, hi] (bounds included), 0 elsewhere.
+Voxel_image_3 box_image(const char* name, const std::array<std::size_t, 3>& dims,
+                        const std::array<double, 3>& spacing, const std::array<std::size_t, 3>& lo,
+                        const std::array<std::size_t, 3>& hi, float label)
+{
+  Voxel_image_3 im;
+  im.name = name;
+  im.dims = dims;
+  im.spacing = spacing;
+  im.origin = {{1, 2, 3}};
+  im.voxel_type = "uint8";
+  im.values.assign(im.size(), 0);
+  for(std::size_t k = lo[2]; k <= hi[2]; ++k)
+    for(std::size_t j = lo[1]; j <= hi[1]; ++j)
+      for(std::size_t i = lo[0]; i <= hi[0]; ++i)
+        im.values[im.index(i, j, k)] = label;
+  return im;
+}
+
 Image_segmentation_options label_options(long label)
 {
   Image_segmentation_options o;
@@ -288,21 +308,8 @@ TEST(ImageSegmentation, BalloonRecoversEllipsoidVolume)
 // keeping it closed, manifold and free of self-intersections.
 TEST(ImageSegmentation, PullMovesTheSurfaceOntoTheLabelBoundary)
 {
-  const auto box_image = [](std::size_t i_max) {
-    Voxel_image_3 im;
-    im.name = "'box'";
-    im.dims = {{20, 20, 20}};
-    im.spacing = {{0.6, 0.6, 1.3}};
-    im.origin = {{1, 2, 3}};
-    im.voxel_type = "uint8";
-    im.values.assign(im.size(), 0);
-    for(std::size_t k = 6; k <= 13; ++k)
-      for(std::size_t j = 6; j <= 13; ++j)
-        for(std::size_t i = 6; i <= i_max; ++i)
-          im.values[im.index(i, j, k)] = 1;
-    return im;
-  };
-  const Voxel_image_3 label = box_image(13), shorter = box_image(11);
+  const Voxel_image_3 label = box_image("'box'", {{20, 20, 20}}, {{0.6, 0.6, 1.3}}, {{6, 6, 6}}, {{13, 13, 13}}, 1),
+                      shorter = box_image("'box'", {{20, 20, 20}}, {{0.6, 0.6, 1.3}}, {{6, 6, 6}}, {{11, 13, 13}}, 1);
   Image_segmentation_options o = label_options(1);
   Image_segmentation_report r1, r2;
   const internal::Organ organ = internal::prepare_organ(label, o, r1);
@@ -668,32 +675,41 @@ TEST(ImageIsoSurface, NestedShellsAreKeptAndOrientedByDepth)
   }
 }
 
-TEST(ImageIsoSurface, SpecksAreDroppedWithANotice)
+TEST(ImageIsoSurface, SpecksAreDroppedAndBubblesFilledWithNotices)
 {
   const Voxel_image_3 im = gray_image(
     [](double x, double y, double z) {
       const double big = 10 - std::sqrt((x - 12) * (x - 12) + (y - 12) * (y - 12) + (z - 12) * (z - 12));
       const double speck = 0.8 - std::sqrt((x - 27) * (x - 27) + (y - 27) * (y - 27) + (z - 27) * (z - 27));
-      return std::max(big, speck);
+      const double bubble = std::sqrt((x - 9) * (x - 9) + (y - 12) * (y - 12) + (z - 12) * (z - 12)) - 0.8;
+      return std::max(std::min(big, bubble), speck);
     },
     {{31, 31, 31}}, {{1, 1, 1}});
   Image_segmentation_report r;
   const Surface_mesh_3 sm = segment_image(im, threshold_options(0), &r);
-  EXPECT_EQ(r.iso.components, 2u);
-  EXPECT_EQ(r.iso.dropped_components, 1u);
+  EXPECT_EQ(r.iso.components, 3u);
+  EXPECT_EQ(r.iso.dropped_components, 1u); // the speck: its volume is taken away
+  EXPECT_EQ(r.iso.filled_cavities, 1u);    // the bubble: its volume is added
+  EXPECT_GT(r.iso.dropped_volume, 0);
+  EXPECT_GT(r.iso.filled_volume, 0);
+  EXPECT_LT(r.iso.filled_volume, 8);
   std::vector<std::size_t> component(num_faces(sm));
   EXPECT_EQ(PMP::connected_components(sm, CGAL::make_property_map(component)), 1u);
-  bool noticed = false;
+  bool dropped = false, filled = false;
   for(const std::string& n : r.notices)
-    noticed |= n.find("were dropped") != std::string::npos;
-  EXPECT_TRUE(noticed);
+  {
+    dropped |= n.find("1 of 3 iso-surface components enclose fewer than") != std::string::npos;
+    filled |= n.find("1 of 3 iso-surface components are cavities") != std::string::npos;
+  }
+  EXPECT_TRUE(dropped);
+  EXPECT_TRUE(filled);
   Image_segmentation_options keep = threshold_options(0);
   keep.min_component_voxels = 0;
   Image_segmentation_report rk;
-  const Surface_mesh_3 both = segment_image(im, keep, &rk);
-  EXPECT_EQ(rk.iso.dropped_components, 0u);
-  std::vector<std::size_t> c2(num_faces(both));
-  EXPECT_EQ(PMP::connected_components(both, CGAL::make_property_map(c2)), 2u);
+  const Surface_mesh_3 all = segment_image(im, keep, &rk);
+  EXPECT_EQ(rk.iso.dropped_components + rk.iso.filled_cavities, 0u);
+  std::vector<std::size_t> c2(num_faces(all));
+  EXPECT_EQ(PMP::connected_components(all, CGAL::make_property_map(c2)), 3u);
 }
 
 TEST(ImageIsoSurface, ListLabelsGivesVoxelsComponentsShellsAndGenus)
@@ -815,16 +831,7 @@ TEST(ImageIsoSurface, ThinPartsKeepTheirMarchingTriangles)
 // speck size, is kept: it is the organ) meshes.
 TEST(ImageIsoSurface, TinyOrganFallsToMarching)
 {
-  Voxel_image_3 im;
-  im.name = "'tiny'";
-  im.dims = {{6, 6, 6}};
-  im.spacing = {{1, 1, 1}};
-  im.origin = {{0, 0, 0}};
-  im.voxel_type = "uint8";
-  im.values.assign(im.size(), 0);
-  for(std::size_t j = 2; j < 4; ++j)
-    for(std::size_t i = 2; i < 4; ++i)
-      im.values[im.index(i, j, 2)] = 4;
+  const Voxel_image_3 im = box_image("'tiny'", {{6, 6, 6}}, {{1, 1, 1}}, {{2, 2, 2}}, {{3, 3, 2}}, 4);
   std::string msg;
   Image_segmentation_options o = label_options(4);
   EXPECT_EQ(error_kind([&] { segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);

@@ -59,6 +59,8 @@ public:
   }
 
   CGAL::Bbox_3 bbox() const { return m_bbox; }
+  /// The inside functor (an Image_level_set's notices and selection, say).
+  const Inside& inside() const { return m_inside; }
 
   /*!
    * The point where segment [a, b] leaves the side `a` is on, by bisection;

@@ -74,6 +74,14 @@ struct Sliver_options
   /// edge, and a mass-spring model keeps it there (paper Fig. 11;
   /// compute_simulation_fitness_3.h measures it).
   bool anchor_boundary_vertices = true;
+  /// A tet with two or three faces on the boundary (an ear, over a ridge of
+  /// the surface) thinner than 0.9 of the smallest altitude of those faces is
+  /// re-filled with its inner neighbours, by a 2-3 flip or as a cone from an
+  /// interior point, when that raises the smallest altitude there (no tet
+  /// under `min_dihedral_deg` made, unless one was there). The explicit
+  /// time step scales with the smallest altitude, and ears set it: on
+  /// elephant, two of them held the whole top mode (compute_simulation_fitness_3.h).
+  bool thicken_boundary_ears = true;
   unsigned seed = 0;
 };
 
@@ -94,6 +102,8 @@ struct Sliver_elimination_report
   std::size_t collapses = 0;      ///< free vertices removed by an edge collapse
   std::size_t anchored_vertices = 0; ///< boundary vertices linked to an interior one (2-3 flips)
   std::size_t unanchored_vertices = 0; ///< boundary vertices left with boundary neighbours only
+  std::size_t thickened_ears = 0;      ///< thin ears re-filled (Sliver_options::thicken_boundary_ears)
+  std::size_t thin_ears_left = 0;      ///< thin ears no flip or point made thicker
   double seconds = 0;
   Mesh_status status = Mesh_status::success;
 };
@@ -159,6 +169,8 @@ public:
     }
     if(m_options.anchor_boundary_vertices && !cancelled)
       anchor_boundary_vertices(ws, r);
+    if(m_options.thicken_boundary_ears && !cancelled)
+      thicken_ears(ws, r);
     ws.finish();
     summarize(r.min_dihedral_after, r.below_5_after, r.below_10_after, r.marked_after);
     r.status = cancelled ? Mesh_status::cancelled : Mesh_status::success;
@@ -424,6 +436,165 @@ private:
     }
   }
 
+  // The smallest altitude of the triangle (a, b, c): twice its area over its longest edge.
+  static double triangle_altitude(const typename GT::Point_3& a, const typename GT::Point_3& b,
+                                  const typename GT::Point_3& c)
+  {
+    const qm::Vec3 p = qm::to_vec3(a), q = qm::to_vec3(b), w = qm::to_vec3(c);
+    const double longest =
+        std::max({qm::norm(qm::sub(q, p)), qm::norm(qm::sub(w, q)), qm::norm(qm::sub(p, w))});
+    return longest > 0 ? qm::norm(qm::cross(qm::sub(q, p), qm::sub(w, p))) / longest : 0;
+  }
+
+  // A tet's smallest altitude is at most that of each of its faces; an ear
+  // over a ridge of dihedral angle t reaches about sin(t) of its faces'.
+  static constexpr double ear_thickness = 0.9;
+
+  // See Sliver_options::thicken_boundary_ears. Thinnest ear first (ties by
+  // slot: deterministic); each is re-filled at most once.
+  void thicken_ears(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r)
+  {
+    using Cell = std::array<Index, 4>;
+    const auto& mesh = ws.mesh();
+    const auto& P = mesh.points;
+    struct Ear
+    {
+      double altitude;
+      Index cell;
+      std::uint32_t version;
+    };
+    std::vector<Ear> ears;
+    for(Index c = 0; c < ws.capacity(); ++c)
+    {
+      if(!ws.is_alive(c))
+        continue;
+      const Cell& t = mesh.cells[c];
+      int on_surface = 0;
+      double face_altitude = std::numeric_limits<double>::infinity();
+      for(int i = 0; i < 4; ++i)
+        if(mesh.neighbors[c][i] == no_index)
+        {
+          ++on_surface;
+          face_altitude = std::min(face_altitude, triangle_altitude(P[t[(i + 1) % 4]], P[t[(i + 2) % 4]], P[t[(i + 3) % 4]]));
+        }
+      if(on_surface < 2)
+        continue;
+      const double h = min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
+      if(h < ear_thickness * face_altitude)
+        ears.push_back(Ear{h, c, ws.version(c)});
+    }
+    std::sort(ears.begin(), ears.end(), [](const Ear& x, const Ear& y) {
+      return x.altitude < y.altitude || (x.altitude == y.altitude && x.cell < y.cell);
+    });
+    for(const Ear& e : ears)
+    {
+      if(!ws.is_alive(e.cell) || ws.version(e.cell) != e.version)
+        continue; // changed by an earlier ear's re-fill
+      if(thicken_ear(ws, e.cell, r))
+        ++r.thickened_ears;
+      else
+        ++r.thin_ears_left;
+    }
+  }
+
+  // The ear `c` re-filled, whichever of these gives the larger smallest
+  // altitude: the best 2-3 flip across one of its inner faces, or a point
+  // inserted Bowyer-Watson style (try_insert()'s candidates and cavities).
+  // (A cone from one point over the ear and its neighbours, grown by up to
+  // two layers, won on 4 of about 300 ears of elephant and of femur, at a
+  // third of the sliver step's time: left out.)
+  bool thicken_ear(Sliver_workspace_3<GT>& ws, Index c, Sliver_elimination_report& r)
+  {
+    using Cell = std::array<Index, 4>;
+    using Point_3 = typename GT::Point_3;
+    const auto& mesh = ws.mesh();
+    const auto& P = mesh.points;
+    std::vector<Index> region{c};
+    for(Index n : mesh.neighbors[c])
+      if(n != no_index)
+        region.push_back(n);
+    if(region.size() < 2)
+      return false; // all four faces on the boundary: a tet alone
+    double worst_old = 10;
+    for(Index k : region)
+      worst_old = std::min(worst_old, ws.min_dihedral(k));
+    const double floor_angle = std::min(worst_old, m_min_dihedral);
+    double best_altitude = cells_min_altitude(region.data(), region.size()) * (1 + 1e-3);
+    enum { keep, flip, insert } choice = keep;
+    // 2-3 flips: the ear's apex opposite an inner face joins that neighbour's apex.
+    std::array<Cell, 3> flip_cells{}, fresh{};
+    Index flip_with = no_index;
+    for(int i = 0; i < 4; ++i)
+    {
+      const Index n = mesh.neighbors[c][i];
+      if(n == no_index)
+        continue;
+      Index d = no_index;
+      for(Index w : mesh.cells[n])
+        if(ws.index_in(c, w) < 0)
+          d = w;
+      bool ok = d != no_index;
+      double worst = 10, altitude = std::numeric_limits<double>::infinity();
+      for(int j = 0, m = 0; j < 4 && ok; ++j)
+      {
+        if(j == i)
+          continue;
+        Cell t = mesh.cells[c];
+        t[j] = d;
+        ok = ws.positive(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
+        if(ok)
+        {
+          worst = std::min(worst, tet_min_dihedral(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
+          altitude = std::min(altitude, min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
+        }
+        fresh[std::size_t(m++)] = t;
+      }
+      if(ok && worst >= floor_angle && altitude > best_altitude)
+      {
+        best_altitude = altitude;
+        flip_cells = fresh;
+        flip_with = n;
+        choice = flip;
+      }
+    }
+    // A point inserted with its Bowyer-Watson cavity, or the least one.
+    std::vector<qm::Vec3> candidates;
+    insertion_candidates(ws, c, candidates);
+    std::vector<Index> cavity, best_cavity;
+    qm::Vec3 best_point{};
+    for(bool bowyer_watson : {true, false})
+      for(const qm::Vec3& x : candidates)
+      {
+        const Point_3 q(x[0], x[1], x[2]);
+        double cavity_worst = 10, worst = 10;
+        if(!insertion_cavity(ws, c, q, bowyer_watson, -1, cavity, cavity_worst, worst, false) ||
+           worst < std::min(cavity_worst, m_min_dihedral))
+          continue;
+        double altitude = std::numeric_limits<double>::infinity();
+        for(const auto& f : cavity_faces(mesh, cavity))
+          altitude = std::min(altitude, min_altitude(P[f[0]], P[f[1]], P[f[2]], q));
+        if(altitude > best_altitude && altitude > cells_min_altitude(cavity.data(), cavity.size()))
+        {
+          best_altitude = altitude;
+          best_cavity = cavity;
+          best_point = x;
+          choice = insert;
+        }
+      }
+    if(choice == keep)
+      return false;
+    if(choice == flip)
+    {
+      const Index old_cells[2] = {c, flip_with};
+      ws.replace(old_cells, 2, flip_cells.data(), 3, m_slots);
+      ++r.flips_23;
+      return true;
+    }
+    insert_point(ws, best_point, best_cavity);
+    ++r.steiner_points;
+    return true;
+  }
+
   // Up to `rounds` improve_apex() steps of the apex `y` of m_cone (sorted,
   // worst first), its worst angle in `fy`; the cone's qualities follow.
   void climb_apex(const Sliver_workspace_3<GT>& ws, int rounds, qm::Vec3& y, double& fy)
@@ -653,14 +824,23 @@ private:
     return false;
   }
 
-  /*!
-   * A sliver that flips and moves cannot fix (its vertices fixed, on the
-   * boundary mostly) is cut out by an interior Steiner point: its
-   * circumcentre, or a point off one of its boundary faces, inserted
-   * Bowyer-Watson style (the cavity stops at the boundary). Kept only when
-   * every new cell is positive (exact) and the worst angle of the cavity rises.
-   */
-  bool try_insert(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r)
+  /// A free vertex at `x`, the cells of `cavity` replaced by the cone from
+  /// it over their boundary (the new cells' slots in m_slots).
+  void insert_point(Sliver_workspace_3<GT>& ws, const qm::Vec3& x, const std::vector<Index>& cavity)
+  {
+    const Index v = ws.add_vertex(typename GT::Point_3(x[0], x[1], x[2]));
+    m_move_tries.push_back(0);
+    m_new_cells.clear();
+    for(const auto& f : cavity_faces(ws.mesh(), cavity))
+      m_new_cells.push_back({f[0], f[1], f[2], v});
+    ws.replace(cavity.data(), int(cavity.size()), m_new_cells.data(), int(m_new_cells.size()), m_slots);
+  }
+
+  /// Where a point cutting out cell `c` may go: its circumcentre, its
+  /// centroid and edge midpoints (a boundary edge's midpoint fails the cone
+  /// test: never inserted), and off each of its boundary faces, inward, by
+  /// 1.2 to 0.15 of its size (a well shaped tet on it, or a flatter one).
+  void insertion_candidates(const Sliver_workspace_3<GT>& ws, Index c, std::vector<qm::Vec3>& candidates) const
   {
     using Point_3 = typename GT::Point_3;
     const auto& mesh = ws.mesh();
@@ -668,14 +848,12 @@ private:
     std::array<qm::Vec3, 4> p;
     for(int k = 0; k < 4; ++k)
       p[k] = qm::to_vec3(mesh.points[t[k]]);
-    std::vector<qm::Vec3> candidates;
+    candidates.clear();
     {
       const Point_3 cc =
           GT().construct_circumcenter_3_object()(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
       candidates.push_back(qm::to_vec3(cc));
     }
-    // The centroid and the edge midpoints (a boundary edge's midpoint fails
-    // the cone test below: it is never inserted).
     {
       qm::Vec3 g;
       for(int k = 0; k < 3; ++k)
@@ -694,7 +872,6 @@ private:
     {
       if(mesh.neighbors[c][i] != no_index)
         continue;
-      // Off the boundary face, inward, by about its size: a well shaped tet on it.
       const qm::Vec3 &a = p[outward_facet[i][0]], &b = p[outward_facet[i][1]], &d = p[outward_facet[i][2]];
       const qm::Vec3 n = qm::cross(qm::sub(b, a), qm::sub(d, a));
       const double len = qm::norm(n);
@@ -709,6 +886,20 @@ private:
         candidates.push_back(x);
       }
     }
+  }
+
+  /*!
+   * A sliver that flips and moves cannot fix (its vertices fixed, on the
+   * boundary mostly) is cut out by an interior Steiner point: its
+   * circumcentre, or a point off one of its boundary faces, inserted
+   * Bowyer-Watson style (the cavity stops at the boundary). Kept only when
+   * every new cell is positive (exact) and the worst angle of the cavity rises.
+   */
+  bool try_insert(Sliver_workspace_3<GT>& ws, Index c, Queue& q, Sliver_elimination_report& r)
+  {
+    using Point_3 = typename GT::Point_3;
+    std::vector<qm::Vec3> candidates;
+    insertion_candidates(ws, c, candidates);
     double best = -1;
     std::vector<Index> best_cavity;
     qm::Vec3 best_point{};
@@ -736,12 +927,7 @@ private:
       }
     if(best < 0 && !place_in_kernel(ws, c, candidates, best, best_point, best_cavity))
       return false;
-    const Index v = ws.add_vertex(Point_3(best_point[0], best_point[1], best_point[2]));
-    m_move_tries.push_back(0);
-    m_new_cells.clear();
-    for(const auto& f : cavity_faces(mesh, best_cavity))
-      m_new_cells.push_back({f[0], f[1], f[2], v});
-    ws.replace(best_cavity.data(), int(best_cavity.size()), m_new_cells.data(), int(m_new_cells.size()), m_slots);
+    insert_point(ws, best_point, best_cavity);
     ++r.steiner_points;
     touch_after_flip(q, ws);
     return true;

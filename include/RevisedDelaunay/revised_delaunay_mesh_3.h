@@ -131,6 +131,8 @@ struct Revised_delaunay_report
   /// Boundary vertices linked to an interior vertex, and those left with
   /// boundary neighbours only (Sliver_options::anchor_boundary_vertices).
   std::size_t anchored_vertices = 0, unanchored_vertices = 0;
+  /// Thin ears re-filled thicker, and those left (Sliver_options::thicken_boundary_ears).
+  std::size_t thickened_ears = 0, thin_ears_left = 0;
 
   /// One line per step, as also put in `Mesh_result_3::notices`.
   std::vector<std::string> lines() const
@@ -161,7 +163,8 @@ struct Revised_delaunay_report
                   s(below_5_after) + ", < 10 deg " + s(below_10_before) + " -> " + s(below_10_after) + "; " +
                   s(sliver_flips) + " flips, " + s(sliver_edge_removals) + " edge removals, " + s(sliver_moves) +
                   " moves, " + s(sliver_collapses) + " collapses, " + s(sliver_steiner_points) + " Steiner points; boundary vertices anchored " +
-                  s(anchored_vertices) + ", left with boundary neighbours only " + s(unanchored_vertices));
+                  s(anchored_vertices) + ", left with boundary neighbours only " + s(unanchored_vertices) +
+                  "; thin ears thickened " + s(thickened_ears) + ", left " + s(thin_ears_left));
     return l;
   }
 };
@@ -633,6 +636,8 @@ private:
     m_report.sliver_steiner_points = sr.steiner_points;
     m_report.anchored_vertices = sr.anchored_vertices;
     m_report.unanchored_vertices = sr.unanchored_vertices;
+    m_report.thickened_ears = sr.thickened_ears;
+    m_report.thin_ears_left = sr.thin_ears_left;
     tag_boundary();
     m_report.slivers_eliminated = true;
     dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);

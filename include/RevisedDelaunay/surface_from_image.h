@@ -435,6 +435,11 @@ Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentatio
                           std::to_string(r.iso.components) + " iso-surface components enclose fewer than " +
                           std::to_string(options.min_component_voxels) + " voxels and were dropped (" +
                           std::to_string(r.iso.dropped_volume) + " voxels in all)");
+    if(r.iso.filled_cavities > 0)
+      r.notices.push_back("marching: " + std::to_string(r.iso.filled_cavities) + " of " +
+                          std::to_string(r.iso.components) + " iso-surface components are cavities of fewer than " +
+                          std::to_string(options.min_component_voxels) + " voxels and were filled (" +
+                          std::to_string(r.iso.filled_volume) + " voxels in all)");
     if(is_empty(sm))
       throw Input_error(Input_error_kind::empty_input,
                         r.selection + ": its iso-surface is empty");

@@ -481,7 +481,7 @@ Surface_mesh_3 inflate_balloon(const Field_sampler& f, const Field_sampler* fit,
     std::vector<Vector> before(num_faces(tm));
     for(face_descriptor fd : faces(tm))
       before[std::size_t(fd)] = PMP::compute_face_normal(fd, tm);
-    old_positions.assign(nv, Point());
+    old_positions.assign(nv, Point(CGAL::ORIGIN)); // every entry is set below
     for(vertex_descriptor v : vertices(tm))
     {
       old_positions[std::size_t(v)] = tm.point(v);

@@ -208,8 +208,10 @@ inline void marching_tetrahedra(const Label_volume& v, std::vector<Volume_kernel
 struct Iso_surface_report
 {
   std::size_t components = 0;         ///< of the marching surface
-  std::size_t dropped_components = 0; ///< enclosing less than the minimum volume
-  double dropped_volume = 0;          ///< their enclosed volumes, in voxels
+  std::size_t dropped_components = 0; ///< outer shells enclosing less than the minimum volume (specks)
+  double dropped_volume = 0;          ///< their enclosed volumes, in voxels (taken from the organ)
+  std::size_t filled_cavities = 0;    ///< inner shells enclosing less than the minimum volume
+  double filled_volume = 0;           ///< their enclosed volumes, in voxels (added to the organ)
   double edge_length = 0;             ///< of the remeshing that was kept (0: not remeshed)
   int remesh_attempts = 0;            ///< rounds, each leaving more faces as they are around a crossing
   std::size_t kept_faces = 0;         ///< marching faces left as they are (near thin parts)
@@ -251,11 +253,21 @@ inline Surface_mesh_3 iso_surface(const Label_volume& v, double min_component_vo
   for(std::size_t k = 0; k < report.components; ++k)
     if(k != largest && std::abs(volume[k]) < min_component_voxels * v.voxel_volume())
     {
+      // marching faces point out of the organ, so a cavity's shell encloses
+      // a negative volume: removing it fills the cavity, it takes nothing
       dropped[k] = 1;
-      ++report.dropped_components;
-      report.dropped_volume += std::abs(volume[k]) / v.voxel_volume();
+      if(volume[k] < 0)
+      {
+        ++report.filled_cavities;
+        report.filled_volume += -volume[k] / v.voxel_volume();
+      }
+      else
+      {
+        ++report.dropped_components;
+        report.dropped_volume += volume[k] / v.voxel_volume();
+      }
     }
-  if(report.dropped_components > 0)
+  if(report.dropped_components + report.filled_cavities > 0)
   {
     for(auto f : faces(sm))
       if(dropped[component[std::size_t(f)]])
