@@ -169,8 +169,8 @@ int main(int argc, char** argv)
         const auto mm = std::minmax_element(image.values.begin(), image.values.end());
         std::printf("%s: gray-level image (%s), intensities from %g to %g\n", image.name.c_str(),
                     image.voxel_type.c_str(), double(*mm.first), double(*mm.second));
-        if(o.threshold || o.window)
-          rows.push_back(summarize_selection(image, o));
+        if(o.threshold || o.window || o.label)
+          rows.push_back(summarize_selection(image, o)); // a label of a gray image: as segment_image() takes it
         else
           std::printf("give --threshold T for the voxels, components, shells and genus of a selection\n");
       }

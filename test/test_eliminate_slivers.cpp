@@ -244,9 +244,8 @@ TEST(SliverFlips, ThreeTetsAroundALongEdgeBecomeTwo)
   const std::vector<Point> pts = {{1, 0, 0}, {-0.5, 0.875, 0}, {-0.5, -0.875, 0}, {0, 0, 4}, {0, 0, -4}};
   Mesh m = make_mesh(pts, {{3, 4, 0, 1}, {3, 4, 1, 2}, {3, 4, 2, 0}});
   const double before = min_dihedral_deg(m);
-  Sliver_options o;
-  o.smoothing = o.perturbation = false;
-  o.anchor_boundary_vertices = false; // every vertex is on the boundary: the flip alone
+  Sliver_options o = operations_off();
+  o.flips = true; // the flip alone
   const auto r = check_elimination(m, o);
   EXPECT_EQ(r.flips_32, 1u);
   EXPECT_EQ(m.cells.size(), 2u);
@@ -259,9 +258,8 @@ TEST(SliverFlips, FourFourFlipPicksTheShortDiagonal)
   const std::vector<Point> pts = {{1, 0, 0}, {0, 0.25, 0}, {-1, 0, 0}, {0, -0.25, 0}, {0, 0, 1}, {0, 0, -1}};
   Mesh m = make_mesh(pts, {{4, 5, 0, 1}, {4, 5, 1, 2}, {4, 5, 2, 3}, {4, 5, 3, 0}});
   const double before = min_dihedral_deg(m);
-  Sliver_options o;
-  o.smoothing = o.perturbation = false;
-  o.anchor_boundary_vertices = false; // the flip alone
+  Sliver_options o = operations_off();
+  o.flips = true; // the flip alone
   const auto r = check_elimination(m, o);
   EXPECT_EQ(r.flips_44, 1u);
   EXPECT_EQ(m.cells.size(), 4u);
@@ -390,9 +388,8 @@ TEST(SliverCollapses, FreeVertexNextToAFaceIsCollapsed)
   std::vector<Point> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.3, 0.3, 0.002}};
   std::vector<Mesh::Cell> cells = {{1, 2, 3, 4}, {0, 3, 2, 4}, {0, 1, 3, 4}, {0, 2, 1, 4}};
   Mesh m = make_mesh(pts, cells);
-  Sliver_options o;
-  o.flips = o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = false;
-  o.anchor_boundary_vertices = false; // the collapse alone
+  Sliver_options o = operations_off();
+  o.collapses = true; // the collapse alone
   const double before = min_dihedral_deg(m);
   ASSERT_LT(before, 1.0);
   const auto r = check_elimination(m, o);
@@ -591,4 +588,27 @@ TEST(SliverEars, ThinEarsAreReFilledThicker)
   EXPECT_EQ(off.thickened_ears, 0u);
   EXPECT_EQ(same.cells.size(), 3u);
   EXPECT_EQ(min_altitude(same), altitude_before);
+}
+
+TEST(SliverEars, AFlipAcrossTheInnerFaceWhenItIsThicker)
+{
+  // A bipyramid over the unit triangle bcd: the ear (a, b, c, d) is 0.1
+  // high, a third of its faces' altitude; x is 1 below. The 2-3 flip across
+  // bcd joins a to x: three tets 0.3 thick around ax, none under 15 deg.
+  const double r = 1 / std::sqrt(3.0);
+  const std::vector<Point> pts = {
+      {0, 0, 0.1}, {r, 0, 0}, {-r / 2, 0.5, 0}, {-r / 2, -0.5, 0}, {0, 0, -1}};
+  const std::vector<Mesh::Cell> cells = {{0, 1, 2, 3}, {1, 2, 3, 4}};
+  Mesh m = make_mesh(pts, cells);
+  const double altitude_before = min_altitude(m);
+  ASSERT_NEAR(altitude_before, 0.1, 1e-9);
+  Sliver_options o = operations_off();
+  o.thicken_boundary_ears = true;
+  const auto r2 = check_elimination(m, o);
+  EXPECT_EQ(r2.thickened_ears, 1u);
+  EXPECT_EQ(r2.flips_23, 1u);
+  EXPECT_EQ(r2.steiner_points, 0u);
+  EXPECT_EQ(m.cells.size(), 3u);
+  EXPECT_GT(min_altitude(m), 3 * altitude_before);
+  EXPECT_GE(min_dihedral_deg(m), 15.0);
 }

@@ -76,9 +76,9 @@ struct Sliver_options
   bool anchor_boundary_vertices = true;
   /// A tet with two or three faces on the boundary (an ear, over a ridge of
   /// the surface) thinner than 0.9 of the smallest altitude of those faces is
-  /// re-filled with its inner neighbours, by a 2-3 flip or as a cone from an
-  /// interior point, when that raises the smallest altitude there (no tet
-  /// under `min_dihedral_deg` made, unless one was there). The explicit
+  /// re-filled by a 2-3 flip with a neighbour or by an interior point and its
+  /// Bowyer-Watson cavity, when that raises the smallest altitude of the
+  /// cells replaced (no tet under `min_dihedral_deg` made, unless one was there). The explicit
   /// time step scales with the smallest altitude, and ears set it: on
   /// elephant, two of them held the whole top mode (compute_simulation_fitness_3.h).
   bool thicken_boundary_ears = true;
@@ -103,7 +103,7 @@ struct Sliver_elimination_report
   std::size_t anchored_vertices = 0; ///< boundary vertices linked to an interior one (2-3 flips)
   std::size_t unanchored_vertices = 0; ///< boundary vertices left with boundary neighbours only
   std::size_t thickened_ears = 0;      ///< thin ears re-filled (Sliver_options::thicken_boundary_ears)
-  std::size_t thin_ears_left = 0;      ///< thin ears no flip or point made thicker
+  std::size_t thin_ears_left = 0;      ///< thin ears in the mesh at the end (none of the re-fills reached them, or made them)
   double seconds = 0;
   Mesh_status status = Mesh_status::success;
 };
@@ -454,9 +454,6 @@ private:
   // slot: deterministic); each is re-filled at most once.
   void thicken_ears(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r)
   {
-    using Cell = std::array<Index, 4>;
-    const auto& mesh = ws.mesh();
-    const auto& P = mesh.points;
     struct Ear
     {
       double altitude;
@@ -466,35 +463,78 @@ private:
     std::vector<Ear> ears;
     for(Index c = 0; c < ws.capacity(); ++c)
     {
-      if(!ws.is_alive(c))
-        continue;
-      const Cell& t = mesh.cells[c];
-      int on_surface = 0;
-      double face_altitude = std::numeric_limits<double>::infinity();
-      for(int i = 0; i < 4; ++i)
-        if(mesh.neighbors[c][i] == no_index)
-        {
-          ++on_surface;
-          face_altitude = std::min(face_altitude, triangle_altitude(P[t[(i + 1) % 4]], P[t[(i + 2) % 4]], P[t[(i + 3) % 4]]));
-        }
-      if(on_surface < 2)
-        continue;
-      const double h = min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
-      if(h < ear_thickness * face_altitude)
+      double h = 0;
+      if(ws.is_alive(c) && thin_ear(ws, c, h))
         ears.push_back(Ear{h, c, ws.version(c)});
     }
     std::sort(ears.begin(), ears.end(), [](const Ear& x, const Ear& y) {
       return x.altitude < y.altitude || (x.altitude == y.altitude && x.cell < y.cell);
     });
     for(const Ear& e : ears)
+      if(ws.is_alive(e.cell) && ws.version(e.cell) == e.version) // else changed by an earlier re-fill
+        r.thickened_ears += thicken_ear(ws, e.cell, r);
+    // What is left is counted on the mesh as it ends (an ear re-filled by a
+    // neighbour's cavity, or a thin one that a re-fill made, is counted too).
+    for(Index c = 0; c < ws.capacity(); ++c)
     {
-      if(!ws.is_alive(e.cell) || ws.version(e.cell) != e.version)
-        continue; // changed by an earlier ear's re-fill
-      if(thicken_ear(ws, e.cell, r))
-        ++r.thickened_ears;
-      else
-        ++r.thin_ears_left;
+      double h = 0;
+      r.thin_ears_left += ws.is_alive(c) && thin_ear(ws, c, h);
     }
+  }
+
+  // Cell `c` has two or more faces on the boundary and a smallest altitude
+  // `h` under ear_thickness of theirs.
+  bool thin_ear(const Sliver_workspace_3<GT>& ws, Index c, double& h) const
+  {
+    const auto& mesh = ws.mesh();
+    const auto& P = mesh.points;
+    const auto& t = mesh.cells[c];
+    int on_surface = 0;
+    double face_altitude = std::numeric_limits<double>::infinity();
+    for(int i = 0; i < 4; ++i)
+      if(mesh.neighbors[c][i] == no_index)
+      {
+        ++on_surface;
+        face_altitude = std::min(face_altitude, triangle_altitude(P[t[(i + 1) % 4]], P[t[(i + 2) % 4]], P[t[(i + 3) % 4]]));
+      }
+    if(on_surface < 2)
+      return false;
+    h = min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
+    return h < ear_thickness * face_altitude;
+  }
+
+  // The point of try_insert()'s candidates for cell `c` whose cavity (its
+  // Bowyer-Watson one, or the least one) re-fills with the largest smallest
+  // altitude above `best_altitude` and above the cavity's own (by 0.1%), no
+  // tet under min(the cavity's worst, min_dihedral_deg) made. False when none.
+  bool best_insertion(const Sliver_workspace_3<GT>& ws, Index c, double& best_altitude, qm::Vec3& best_point,
+                      std::vector<Index>& best_cavity) const
+  {
+    const auto& P = ws.mesh().points;
+    std::vector<qm::Vec3> candidates;
+    insertion_candidates(ws, c, candidates);
+    std::vector<Index> cavity;
+    bool found = false;
+    for(bool bowyer_watson : {true, false})
+      for(const qm::Vec3& x : candidates)
+      {
+        const typename GT::Point_3 q(x[0], x[1], x[2]);
+        double cavity_worst = 10, worst = 10;
+        if(!insertion_cavity(ws, c, q, bowyer_watson, -1, cavity, cavity_worst, worst, false) ||
+           worst < std::min(cavity_worst, m_min_dihedral))
+          continue;
+        double altitude = std::numeric_limits<double>::infinity();
+        for(const auto& f : cavity_faces(ws.mesh(), cavity))
+          altitude = std::min(altitude, min_altitude(P[f[0]], P[f[1]], P[f[2]], q));
+        if(altitude > best_altitude && altitude > cells_min_altitude(cavity.data(), cavity.size()) * (1 + 1e-3))
+        {
+          best_altitude = altitude;
+          best_cavity = cavity;
+          best_point = x;
+          found = true;
+        }
+      }
+    return found;
   }
 
   // The ear `c` re-filled, whichever of these gives the larger smallest
@@ -506,20 +546,9 @@ private:
   bool thicken_ear(Sliver_workspace_3<GT>& ws, Index c, Sliver_elimination_report& r)
   {
     using Cell = std::array<Index, 4>;
-    using Point_3 = typename GT::Point_3;
     const auto& mesh = ws.mesh();
     const auto& P = mesh.points;
-    std::vector<Index> region{c};
-    for(Index n : mesh.neighbors[c])
-      if(n != no_index)
-        region.push_back(n);
-    if(region.size() < 2)
-      return false; // all four faces on the boundary: a tet alone
-    double worst_old = 10;
-    for(Index k : region)
-      worst_old = std::min(worst_old, ws.min_dihedral(k));
-    const double floor_angle = std::min(worst_old, m_min_dihedral);
-    double best_altitude = cells_min_altitude(region.data(), region.size()) * (1 + 1e-3);
+    double best_altitude = 0; // each candidate must also beat the cells it replaces
     enum { keep, flip, insert } choice = keep;
     // 2-3 flips: the ear's apex opposite an inner face joins that neighbour's apex.
     std::array<Cell, 3> flip_cells{}, fresh{};
@@ -549,7 +578,10 @@ private:
         }
         fresh[std::size_t(m++)] = t;
       }
-      if(ok && worst >= floor_angle && altitude > best_altitude)
+      // the guards over the two cells the flip replaces
+      const Index pair[2] = {c, n};
+      if(ok && worst >= std::min({ws.min_dihedral(c), ws.min_dihedral(n), m_min_dihedral}) &&
+         altitude > best_altitude && altitude > cells_min_altitude(pair, 2) * (1 + 1e-3))
       {
         best_altitude = altitude;
         flip_cells = fresh;
@@ -558,29 +590,10 @@ private:
       }
     }
     // A point inserted with its Bowyer-Watson cavity, or the least one.
-    std::vector<qm::Vec3> candidates;
-    insertion_candidates(ws, c, candidates);
-    std::vector<Index> cavity, best_cavity;
+    std::vector<Index> best_cavity;
     qm::Vec3 best_point{};
-    for(bool bowyer_watson : {true, false})
-      for(const qm::Vec3& x : candidates)
-      {
-        const Point_3 q(x[0], x[1], x[2]);
-        double cavity_worst = 10, worst = 10;
-        if(!insertion_cavity(ws, c, q, bowyer_watson, -1, cavity, cavity_worst, worst, false) ||
-           worst < std::min(cavity_worst, m_min_dihedral))
-          continue;
-        double altitude = std::numeric_limits<double>::infinity();
-        for(const auto& f : cavity_faces(mesh, cavity))
-          altitude = std::min(altitude, min_altitude(P[f[0]], P[f[1]], P[f[2]], q));
-        if(altitude > best_altitude && altitude > cells_min_altitude(cavity.data(), cavity.size()))
-        {
-          best_altitude = altitude;
-          best_cavity = cavity;
-          best_point = x;
-          choice = insert;
-        }
-      }
+    if(best_insertion(ws, c, best_altitude, best_point, best_cavity))
+      choice = insert;
     if(choice == keep)
       return false;
     if(choice == flip)
