@@ -419,6 +419,37 @@ TEST(BoundaryRecovery, AdjacencySelfCheckFindsBrokenLinksAndThirdCells)
   EXPECT_EQ(internal::adjacency_errors(third), 1u);
 }
 
+// replace() must refuse new cells that pair up face for face yet fold: the
+// cone over the bipyramid's six faces from a point outside it, each cell
+// written positive, matches every face as a vertex set. It takes the same
+// cone from a point inside.
+TEST(BoundaryRecovery, ReplaceRefusesCellsThatPairUpButFold)
+{
+  using K = Surface_kernel;
+  for(const bool inside : {false, true})
+  {
+    internal::Working_mesh<K::Point_3> m = bipyramid();
+    const internal::Face_set hard_faces;
+    const internal::Edge_set hard_edges;
+    std::vector<Index> kind = {0, 1, 2, 3, 4}; // every vertex fixed
+    internal::Recovery_workspace<K> ws(m, hard_faces, hard_edges, kind, 0);
+    const Index p = ws.add_point(inside ? K::Point_3(0.2, 0.2, 0.05) : K::Point_3(2, 2, 2));
+    std::vector<std::array<Index, 4>> fresh;
+    const std::array<std::array<Index, 3>, 6> faces = {{{0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {1, 0, 4}, {2, 1, 4}, {0, 2, 4}}};
+    for(const auto& f : faces)
+    {
+      std::array<Index, 4> t{f[0], f[1], f[2], p};
+      if(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) != CGAL::POSITIVE)
+        std::swap(t[0], t[1]);
+      ASSERT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE);
+      fresh.push_back(t);
+    }
+    EXPECT_EQ(ws.replace({0, 1}, fresh), inside) << (inside ? "inside" : "outside");
+    EXPECT_EQ(internal::adjacency_errors(m), 0u);
+    EXPECT_EQ(std::count(m.alive.begin(), m.alive.end(), 1), inside ? 6 : 2); // refused: untouched
+  }
+}
+
 TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
 {
   const internal::Working_mesh<Surface_kernel::Point_3> m = bipyramid();

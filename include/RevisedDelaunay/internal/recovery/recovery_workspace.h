@@ -237,8 +237,9 @@ public:
   /*!
    * Replaces the alive cells `old` by the vertex tuples `fresh`. Accepted
    * only if every fresh cell is positively oriented (exact), each fresh face
-   * is either shared by exactly two fresh cells or is an outer face of `old`
-   * (used once), and every outer face of `old` is used; faces in `may_open`
+   * is either shared by exactly two fresh cells, on its two sides, or is an
+   * outer face of `old` (used once, by a cell on the side the old one was),
+   * and every outer face of `old` is used; faces in `may_open`
    * may stay with a cell on one side only (the region beyond is left
    * empty). Refused, with the mesh untouched, if it would remove a hard
    * face or edge, or a fixed vertex. Free vertices no fresh cell keeps are
@@ -258,6 +259,8 @@ public:
       Index across;
       int back;
       int uses;
+      Index cell; // the old cell on it, and the face's slot there
+      int local;
     };
     std::unordered_map<Triple, Outer, Triple_hash> outer;
     std::vector<Triple> inner_old;
@@ -280,7 +283,7 @@ public:
           if(back < 0 || !m_.alive[nb])
             return false;
         }
-        if(!outer.emplace(f, Outer{nb, back, 0}).second)
+        if(!outer.emplace(f, Outer{nb, back, 0, c, i}).second)
           return false; // the old cells are not a proper region
       }
     std::unordered_map<Triple, std::pair<int, int>, Triple_hash> open_fresh; // face -> (cell, local)
@@ -295,6 +298,13 @@ public:
         {
           if(++o->second.uses > 1)
             return false;
+          // The new cell must lie on the region's side of the face, as the
+          // old one did: its apex put in the old cell keeps it positive.
+          // (Matching the faces as sets alone would let a cell fold out.)
+          Cell t = m_.cells[o->second.cell];
+          t[o->second.local] = fresh[k][i];
+          if(orient(t[0], t[1], t[2], t[3]) != CGAL::POSITIVE)
+            return false;
           continue;
         }
         if(inner_new.count(f))
@@ -304,6 +314,12 @@ public:
           open_fresh.emplace(f, std::make_pair(k, i));
         else
         {
+          // The two cells must lie on opposite sides of the face: the other
+          // one's apex put in this one makes it negative.
+          Cell t = fresh[std::size_t(it->second.first)];
+          t[it->second.second] = fresh[std::size_t(k)][i];
+          if(orient(t[0], t[1], t[2], t[3]) != CGAL::NEGATIVE)
+            return false;
           inner_new.insert(f);
           open_fresh.erase(it);
         }
