@@ -46,6 +46,8 @@ const char* usage =
     "  --repair               fill the holes of an open surface\n"
     "  --allow-missing-facets write the mesh even when a surface facet or vertex the mesher\n"
     "                         promises to keep is missing (a warning, not an error)\n"
+    "  --surface-steiner-points  revised: experimental last resort of the boundary recovery\n"
+    "                         (points put on the surface, then taken off; slow, not complete)\n"
     "images (paper §3.1):\n"
     "  --label L              organ label of a labelled image\n"
     "  --threshold T          organ = voxels >= T of a gray-level image\n"
@@ -123,6 +125,8 @@ Options parse(int argc, char** argv)
     }
     else if(a == "--allow-missing-facets")
       o.allow_missing_facets = true;
+    else if(a == "--surface-steiner-points")
+      o.revised.surface_steiner_points = true;
     else if(a == "--surface")
       o.revised.surface_mode = surface_mode_from_string(value());
     else if(a == "--remesh-ratio")

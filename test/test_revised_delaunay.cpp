@@ -450,6 +450,85 @@ TEST(BoundaryRecovery, ReplaceRefusesCellsThatPairUpButFold)
   }
 }
 
+// The last resort of the recovery, on the smallest case: surface edge d e
+// crosses face a b c of the two cells of a bipyramid, so the facets a d e
+// and b d e of the tetrahedron a b d e are missing. A point put on d e
+// (it lies on face a b c) makes every piece a face; taking it off again
+// re-fills its star as two cones from points pushed off the surface, which
+// makes both facets faces, tiles the same bipyramid, and leaves no point on
+// the surface.
+TEST(BoundaryRecovery, SurfacePointIsPutOnAMissingEdgeThenTakenOff)
+{
+  using K = Surface_kernel;
+  internal::Working_mesh<K::Point_3> m;
+  m.points = {K::Point_3(0, 0, 0), K::Point_3(1, 0, 0), K::Point_3(0, 1, 0), K::Point_3(0.3, 0.3, 1),
+              K::Point_3(0.3, 0.3, -1)};
+  m.cells = {{{0, 1, 2, 3}}, {{1, 0, 2, 4}}};
+  m.neighbors = {{{no_index, no_index, no_index, 1}}, {{no_index, no_index, no_index, 0}}};
+  m.alive = {1, 1};
+  auto volume = [&]() {
+    double v = 0;
+    for(std::size_t c = 0; c < m.cells.size(); ++c)
+      if(m.alive[c])
+      {
+        const auto& t = m.cells[c];
+        EXPECT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]),
+                  CGAL::POSITIVE);
+        v += CGAL::to_double(CGAL::volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]));
+      }
+    return v;
+  };
+  const double before = volume();
+  // The outward facets of tetrahedron a b d e (0 1 3 4).
+  std::vector<internal::Triple> facets;
+  const Index tet[4] = {0, 1, 3, 4};
+  for(int k = 0; k < 4; ++k)
+  {
+    internal::Triple f{tet[(k + 1) % 4], tet[(k + 2) % 4], tet[(k + 3) % 4]};
+    if(CGAL::orientation(m.points[f[0]], m.points[f[1]], m.points[f[2]], m.points[tet[k]]) != CGAL::NEGATIVE)
+      std::swap(f[0], f[1]);
+    facets.push_back(f);
+  }
+  internal::Face_set hard_faces;
+  internal::Edge_set hard_edges;
+  for(const auto& f : facets)
+  {
+    hard_faces.insert(internal::sorted_triple(f[0], f[1], f[2]));
+    for(int k = 0; k < 3; ++k)
+      hard_edges.insert(internal::edge_key(f[k], f[(k + 1) % 3]));
+  }
+  std::vector<Index> kind = {0, 1, 2, 3, 4}; // every vertex fixed
+  internal::Recovery_workspace<K> ws(m, hard_faces, hard_edges, kind, 0);
+  internal::Edge_recovery<K> edges(ws);
+  ASSERT_FALSE(ws.has_edge(3, 4));
+  EXPECT_FALSE(ws.has_face(0, 3, 4));
+  internal::Surface_steiner_points<K> surface(ws, edges, facets);
+  ASSERT_TRUE(surface.split_edge(3, 4));
+  const Index p = Index(m.points.size() - 1);
+  EXPECT_TRUE(ws.is_surface_steiner(p));
+  EXPECT_TRUE(ws.has_edge(3, p));
+  EXPECT_TRUE(ws.has_edge(p, 4));
+  EXPECT_TRUE(ws.has_face(0, 3, p));
+  EXPECT_TRUE(ws.has_face(1, p, 4));
+  EXPECT_EQ(surface.suppress_all(), 0u);
+  EXPECT_EQ(surface.suppressed(), 1u);
+  surface.release(hard_faces, hard_edges);
+  EXPECT_TRUE(ws.has_face(0, 3, 4));
+  EXPECT_TRUE(ws.has_face(1, 3, 4));
+  EXPECT_FALSE(ws.is_surface_steiner(p));
+  for(std::size_t c = 0; c < m.cells.size(); ++c)
+  {
+    if(m.alive[c])
+    {
+      EXPECT_EQ(std::count(m.cells[c].begin(), m.cells[c].end(), p), 0) << "the point is still in cell " << c;
+    }
+  }
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+  EXPECT_EQ(internal::missing_facets(m, std::vector<internal::Triple>(hard_faces.begin(), hard_faces.end())).size(),
+            0u);
+  EXPECT_NEAR(volume(), before, 1e-12 * before);
+}
+
 TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
 {
   const internal::Working_mesh<Surface_kernel::Point_3> m = bipyramid();

@@ -79,6 +79,12 @@ struct Revised_delaunay_options
   double facet_protection = 1.0;
   /// §3.8: recover the missing surface edges and facets and cut along the surface.
   bool recover_boundary = true;
+  /// Experimental, off by default: when the recovery's fills leave facets
+  /// missing, put points on the surface (halving what is missing), then
+  /// take each off again (internal/recovery/surface_steiner_points.h). It
+  /// leaves fewer facets missing on the corpus's failing CAD copies, not
+  /// none yet, and can take minutes there (doc/boundary_recovery.md).
+  bool surface_steiner_points = false;
   /// §3.9: flips and smoothing of the interior (sliver engineer's function).
   bool eliminate_slivers = true;
 };
@@ -116,6 +122,8 @@ struct Revised_delaunay_report
   std::size_t facets_still_missing = 0;
   std::size_t recovery_rounds = 0;
   std::size_t steiner_points = 0;         ///< free Steiner points of the recovery (never on the surface)
+  std::size_t surface_points_put = 0;     ///< put on the surface for a while (surface_steiner_points) ...
+  std::size_t surface_points_left = 0;    ///< ... and of them not taken off (their facets are missing)
   std::size_t flips = 0;                  ///< 2-3 flips and edge removals of the recovery
   std::size_t patches_refilled = 0;       ///< cavities re-filled (around edges and facet patches)
   std::size_t outer_regions_left_empty = 0; ///< outer sides of patches left empty (the cut drops them)
@@ -153,7 +161,10 @@ struct Revised_delaunay_report
                 " still missing (" + s(edges_still_missing) + " edges), " + s(steiner_points) +
                 " free Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " cavities re-filled (" +
                 s(outer_regions_left_empty) + " outer sides left empty), " + s(recovery_rounds) + " rounds, " +
-                s(adjacency_errors) + " adjacency errors");
+                s(adjacency_errors) + " adjacency errors" +
+                (surface_points_put ? ", " + s(surface_points_put) + " points put on the surface and " +
+                                          s(surface_points_left) + " of them left on it"
+                                    : std::string()));
     l.push_back("cut: " + s(tets_removed_outside) + " of " + s(tets_before_cut) + " tets removed (" +
                 (boundary_is_surface ? "across the surface facets" : "by centroid test") + "), " +
                 s(centroid_disagreements) + " of " + s(centroid_tests) + " tested differ from the centroid test");
@@ -460,11 +471,14 @@ private:
     }
     Boundary_recovery_report br;
     const std::vector<Index> left =
-        recover_boundary<GT>(m_work, oriented, m_surface_faces, m_vertex_kind, m_corners, br);
+        recover_boundary<GT>(m_work, oriented, m_surface_faces, m_vertex_kind, m_corners, br,
+                             m_options.surface_steiner_points);
     m_report.missing_edges_found = br.edges_missing;
     m_report.edges_still_missing = br.edges_still_missing;
     m_report.recovery_rounds = br.rounds;
     m_report.steiner_points = br.counts.steiner_points;
+    m_report.surface_points_put = br.surface_points;
+    m_report.surface_points_left = br.surface_points_left;
     m_report.flips = br.counts.flips23 + br.counts.edge_removals;
     m_report.patches_refilled = br.counts.cavities;
     m_report.outer_regions_left_empty = br.counts.outer_regions_left_empty;

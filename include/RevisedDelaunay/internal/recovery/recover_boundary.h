@@ -3,14 +3,17 @@
 // edges first, by flips, then by cavities re-filled as cones from an end of
 // the edge, then with free Steiner points near the edge; then the missing
 // facets, by flips, then by patch cavities, then with free Steiner points
-// under them. No point is ever put on the surface (TetGen's -Y). Recovered
-// edges and facets are never removed again, so each success is final.
+// under them. No point is put on the surface (TetGen's -Y), unless the
+// experimental last resort is asked for (surface_steiner_points.h), which
+// takes each one off again or reports its facets missing. Recovered edges
+// and facets are never removed again, so each success is final.
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
 
 #include <RevisedDelaunay/internal/recovery/recover_edges.h>
 #include <RevisedDelaunay/internal/recovery/recover_facets.h>
 #include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
+#include <RevisedDelaunay/internal/recovery/surface_steiner_points.h>
 #include <RevisedDelaunay/internal/recovery/working_mesh.h>
 
 #include <algorithm>
@@ -33,6 +36,9 @@ struct Boundary_recovery_report
   std::size_t facets_missing = 0, facets_recovered_by_flips = 0, facets_recovered_by_cavities = 0,
               facets_still_missing = 0;
   std::size_t rounds = 0;
+  std::size_t split_passes = 0;        ///< passes that put points on the surface
+  std::size_t surface_points = 0;      ///< points put on the surface, all taken off again ...
+  std::size_t surface_points_left = 0; ///< ... but these, when a facet stays missing
   Recovery_counts counts;
 };
 
@@ -52,7 +58,7 @@ struct Boundary_recovery_report
 template <class GT, class Point_3>
 std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
                                     const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
-                                    Boundary_recovery_report& report)
+                                    Boundary_recovery_report& report, bool surface_points = false)
 {
   report = Boundary_recovery_report();
   Edge_set hard_edges;
@@ -62,139 +68,256 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   Recovery_workspace<GT> ws(m, hard_faces, hard_edges, kind, corners);
   Edge_recovery<GT> edges(ws);
   Facet_recovery<GT> faces(ws);
-
-  // One pass over the cells' faces finds the missing facets; an edge of a
-  // facet that is there is there. After that only what is still missing
-  // is looked at again: recovered edges and facets are never removed, and
-  // the scan at the end checks every facet once more.
-  std::vector<Triple> keys;
-  keys.reserve(facets.size());
-  for(const Triple& t : facets)
-    keys.push_back(sorted_triple(t[0], t[1], t[2]));
-  auto full_scan = [&]() { return missing_facets(m, keys); };
-  std::vector<Index> open_facets = full_scan();
-  std::vector<std::array<Index, 2>> open_edges;
-  {
-    std::vector<std::uint64_t> seen;
-    for(Index f : open_facets)
-      for(int k = 0; k < 3; ++k)
-        seen.push_back(edge_key(facets[f][k], facets[f][(k + 1) % 3]));
-    std::sort(seen.begin(), seen.end());
-    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-    for(std::uint64_t e : seen)
-      open_edges.push_back({Index(e >> 32), Index(e & 0xFFFFFFFFu)});
-  }
-  auto missing_edges = [&]() {
-    open_edges.erase(std::remove_if(open_edges.begin(), open_edges.end(),
-                                    [&](const std::array<Index, 2>& e) { return ws.has_edge(e[0], e[1]); }),
-                     open_edges.end());
-    return open_edges;
-  };
-  auto missing_facets_now = [&]() {
-    open_facets.erase(std::remove_if(open_facets.begin(), open_facets.end(),
-                                     [&](Index f) { return ws.has_face(facets[f][0], facets[f][1], facets[f][2]); }),
-                      open_facets.end());
-    return open_facets;
-  };
-
-  std::vector<Index> missing = missing_facets_now();
-  report.facets_missing = missing.size();
-  const std::size_t steiner_budget = 16 * missing.size() + 64;
-  auto steiner_left = [&]() { return ws.counts().steiner_points < steiner_budget; };
-  auto flip_budget = [&](Index a, Index b) {
-    std::vector<Index> cells;
-    edges.segment_cavity(a, b, cells);
-    return 4 * cells.size() + 16;
-  };
-
-  // Surface edges and the two facets of each.
-  std::unordered_map<std::uint64_t, std::array<Index, 2>> edge_facets;
-  for(Index f = 0; f < facets.size(); ++f)
-    for(int k = 0; k < 3; ++k)
-    {
-      auto it = edge_facets.emplace(edge_key(facets[f][k], facets[f][(k + 1) % 3]),
-                                    std::array<Index, 2>{f, no_index});
-      if(!it.second)
-        it.first->second[1] = f;
-    }
-  std::unordered_map<std::uint64_t, int> attempts;
-  report.edges_missing = missing_edges().size();
-  std::vector<char> busy(m.points.size(), 0);
+  std::vector<char> busy;
   faces.busy_vertices = &busy;
 
-  // Rounds: edges, facets, patches, then free Steiner points by what is
-  // still missing; a round that neither recovers nor adds a point ends it.
-  for(;;)
-  {
-    ++report.rounds;
-    for(const auto& e : missing_edges())
+  // The rounds over a surface `surface` (outward triples; the facets, or
+  // their pieces once points were put on them): edges, facets, patches,
+  // then free Steiner points by what is still missing; a round that
+  // neither recovers nor adds a point ends them. Returns the indices of the
+  // triples still missing. `first` counts what was missing in the report;
+  // the later calls, between splits of the surface, make one round without
+  // free points: the splits are what makes progress then.
+  auto rounds = [&](const std::vector<Triple>& surface, bool first) {
+    // One pass over the cells' faces finds the missing triples; an edge of
+    // a triple that is there is there. After that only what is still
+    // missing is looked at again: recovered edges and facets are never
+    // removed.
+    std::vector<Triple> keys;
+    keys.reserve(surface.size());
+    for(const Triple& t : surface)
+      keys.push_back(sorted_triple(t[0], t[1], t[2]));
+    std::vector<Index> open_facets = missing_facets(m, keys);
+    std::vector<std::array<Index, 2>> open_edges;
     {
-      if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
-        ++report.edges_recovered_by_flips;
-      else if(edges.by_cavity(e[0], e[1]))
-        ++report.edges_recovered_by_cavities;
+      std::vector<std::uint64_t> seen;
+      for(Index f : open_facets)
+        for(int k = 0; k < 3; ++k)
+          seen.push_back(edge_key(surface[f][k], surface[f][(k + 1) % 3]));
+      std::sort(seen.begin(), seen.end());
+      seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+      for(std::uint64_t e : seen)
+        open_edges.push_back({Index(e >> 32), Index(e & 0xFFFFFFFFu)});
     }
-    missing = missing_facets_now();
-    for(Index f : missing)
-      if(faces.by_flips(facets[f][0], facets[f][1], facets[f][2], 64))
-        ++report.facets_recovered_by_flips;
-    missing = missing_facets_now();
-    if(!missing.empty())
+    auto missing_edges = [&]() {
+      open_edges.erase(std::remove_if(open_edges.begin(), open_edges.end(),
+                                      [&](const std::array<Index, 2>& e) { return ws.has_edge(e[0], e[1]); }),
+                       open_edges.end());
+      return open_edges;
+    };
+    auto missing_facets_now = [&]() {
+      open_facets.erase(std::remove_if(open_facets.begin(), open_facets.end(),
+                                       [&](Index f) { return ws.has_face(surface[f][0], surface[f][1], surface[f][2]); }),
+                        open_facets.end());
+      return open_facets;
+    };
+
+    std::vector<Index> missing = missing_facets_now();
+    if(first)
+      report.facets_missing = missing.size();
+    const std::size_t steiner_base = ws.counts().steiner_points;
+    const std::size_t steiner_budget = 16 * missing.size() + 64;
+    auto steiner_left = [&]() { return ws.counts().steiner_points - steiner_base < steiner_budget; };
+    auto flip_budget = [&](Index a, Index b) {
+      std::vector<Index> cells;
+      edges.segment_cavity(a, b, cells);
+      return 4 * cells.size() + 16;
+    };
+
+    // Surface edges and the two triples of each.
+    std::unordered_map<std::uint64_t, std::array<Index, 2>> edge_facets;
+    for(Index f = 0; f < surface.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        auto it = edge_facets.emplace(edge_key(surface[f][k], surface[f][(k + 1) % 3]),
+                                      std::array<Index, 2>{f, no_index});
+        if(!it.second)
+          it.first->second[1] = f;
+      }
+    std::unordered_map<std::uint64_t, int> attempts;
+    if(first)
+      report.edges_missing = missing_edges().size();
+    busy.assign(m.points.size(), 0);
+
+    for(;;)
     {
-      busy.assign(m.points.size(), 0);
-      std::vector<Triple> oriented;
+      ++report.rounds;
+      for(const auto& e : missing_edges())
+      {
+        if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
+          ++report.edges_recovered_by_flips;
+        else if(edges.by_cavity(e[0], e[1]))
+          ++report.edges_recovered_by_cavities;
+      }
+      missing = missing_facets_now();
+      for(Index f : missing)
+        if(faces.by_flips(surface[f][0], surface[f][1], surface[f][2], 64))
+          ++report.facets_recovered_by_flips;
+      missing = missing_facets_now();
+      if(!missing.empty())
+      {
+        busy.assign(m.points.size(), 0);
+        std::vector<Triple> oriented;
+        for(Index f : missing)
+        {
+          oriented.push_back(surface[f]);
+          for(Index v : surface[f])
+            busy[v] = 1;
+        }
+        for(const std::vector<Triple>& patch : faces.missing_patches(oriented))
+          if(faces.recover_patch(patch, 4))
+            report.facets_recovered_by_cavities += patch.size();
+        missing = missing_facets_now();
+      }
+      if(missing.empty() || !first)
+        break;
+      // Free Steiner points: by each missing edge (outside first), then under
+      // each missing triple whose edges are all there.
+      bool added = false;
+      for(const auto& e : missing_edges())
+      {
+        if(!steiner_left())
+          break;
+        const auto& fg = edge_facets.at(edge_key(e[0], e[1]));
+        int& tries = attempts[edge_key(e[0], e[1])];
+        if(fg[1] != no_index && tries < 24)
+          added = edges.add_steiner_point(e[0], e[1], surface[fg[0]], surface[fg[1]], tries++) || added;
+      }
       for(Index f : missing)
       {
-        oriented.push_back(facets[f]);
-        for(Index v : facets[f])
-          busy[v] = 1;
+        if(!steiner_left())
+          break;
+        const Triple& t = surface[f];
+        if(ws.has_edge(t[0], t[1]) && ws.has_edge(t[1], t[2]) && ws.has_edge(t[2], t[0]))
+          added = faces.add_inner_point(t[0], t[1], t[2]) || added;
       }
-      for(const std::vector<Triple>& patch : faces.missing_patches(oriented))
-        if(faces.recover_patch(patch, 4))
-          report.facets_recovered_by_cavities += patch.size();
-      missing = missing_facets_now();
+      if(!added)
+        break;
     }
-    if(missing.empty())
-      break;
-    // Free Steiner points: by each missing edge (outside first), then under
-    // each missing facet whose edges are all there.
-    bool added = false;
+#ifdef RD_DEBUG_RECOVERY
     for(const auto& e : missing_edges())
     {
-      if(!steiner_left())
-        break;
-      const auto& fg = edge_facets.at(edge_key(e[0], e[1]));
-      int& tries = attempts[edge_key(e[0], e[1])];
-      if(fg[1] != no_index && tries < 24)
-        added = edges.add_steiner_point(e[0], e[1], facets[fg[0]], facets[fg[1]], tries++) || added;
+      const Segment_crossing x = edges.first_crossing(e[0], e[1]);
+      std::vector<Index> cav;
+      edges.segment_cavity(e[0], e[1], cav);
+      std::fprintf(stderr, "edge %u %u (surface %u %u) crossing %d cells %zu tries %d\n", e[0], e[1], kind[e[0]],
+                   kind[e[1]], int(x.kind), cav.size(), attempts[edge_key(e[0], e[1])]);
     }
-    for(Index f : missing)
-    {
-      if(!steiner_left())
-        break;
-      const Triple& t = facets[f];
-      if(ws.has_edge(t[0], t[1]) && ws.has_edge(t[1], t[2]) && ws.has_edge(t[2], t[0]))
-        added = faces.add_inner_point(t[0], t[1], t[2]) || added;
-    }
-    if(!added)
-      break;
-  }
-  report.edges_still_missing = missing_edges().size();
-#ifdef RD_DEBUG_RECOVERY
-  for(const auto& e : missing_edges())
-  {
-    const Segment_crossing x = edges.first_crossing(e[0], e[1]);
-    std::vector<Index> cav;
-    edges.segment_cavity(e[0], e[1], cav);
-    std::fprintf(stderr, "edge %u %u (surface %u %u) crossing %d cells %zu tries %d\n", e[0], e[1], kind[e[0]],
-                 kind[e[1]], int(x.kind), cav.size(), attempts[edge_key(e[0], e[1])]);
-  }
-  for(Index f : missing_facets_now())
-    std::fprintf(stderr, "facet %u %u %u (surface %u %u %u) edges %d%d%d\n", facets[f][0], facets[f][1], facets[f][2],
-                 kind[facets[f][0]], kind[facets[f][1]], kind[facets[f][2]], int(ws.has_edge(facets[f][0], facets[f][1])),
-                 int(ws.has_edge(facets[f][1], facets[f][2])), int(ws.has_edge(facets[f][2], facets[f][0])));
+    for(Index f : missing_facets_now())
+      std::fprintf(stderr, "facet %u %u %u (surface %u %u %u) edges %d%d%d\n", surface[f][0], surface[f][1],
+                   surface[f][2], kind[surface[f][0]], kind[surface[f][1]], kind[surface[f][2]],
+                   int(ws.has_edge(surface[f][0], surface[f][1])), int(ws.has_edge(surface[f][1], surface[f][2])),
+                   int(ws.has_edge(surface[f][2], surface[f][0])));
 #endif
-  missing = full_scan();
+    if(first)
+      report.edges_still_missing = missing_edges().size();
+    return missing_facets_now();
+  };
+
+  std::vector<Index> missing = rounds(facets, true);
+  if(!missing.empty() && surface_points)
+  {
+    // The last resort, when asked for: points on the surface, halving what
+    // is still missing, then taken off it again (surface_steiner_points.h).
+    // At most 64 points per facet missing now plus 1,024, 64 passes, and
+    // no pass once the pieces missing outnumber 8 per facet missing now
+    // plus 64 (they diverge then, and each pass costs more): all scale
+    // with what is missing and stop input that does not converge (the
+    // halvings are not proven to: doc/boundary_recovery.md).
+    Surface_steiner_points<GT> surface(ws, edges, facets);
+    const std::size_t budget = 64 * missing.size() + 1024;
+    const std::size_t diverged = 8 * missing.size() + 64;
+    std::vector<Triple> pieces;
+    std::vector<Index> ids;
+    surface.pieces(pieces, ids); // the facets, in order: `missing` indexes them
+    for(int pass = 0; pass < 64; ++pass)
+    {
+      if(pass > 0)
+      {
+        surface.flip_to_mesh();
+        surface.pieces(pieces, ids);
+        missing = rounds(pieces, false);
+        surface.flip_to_mesh();
+        surface.pieces(pieces, ids);
+        missing = missing_facets(m, [&]() {
+          std::vector<Triple> keys;
+          for(const Triple& t : pieces)
+            keys.push_back(sorted_triple(t[0], t[1], t[2]));
+          return keys;
+        }());
+      }
+      if(missing.empty() || missing.size() > diverged)
+        break;
+      ++report.split_passes;
+#ifdef RD_DEBUG_RECOVERY
+      std::fprintf(stderr, "split pass %d: %zu pieces missing, %zu points on the surface\n", pass, missing.size(),
+                   surface.inserted());
+#endif
+      bool split = false;
+      std::vector<std::uint64_t> cut;
+      for(Index f : missing)
+        for(int k = 0; k < 3; ++k)
+        {
+          const Index a = pieces[f][k], b = pieces[f][(k + 1) % 3];
+          if(!ws.has_edge(a, b) && !surface.inside_facet(a, b))
+            cut.push_back(edge_key(a, b));
+        }
+      // The facets' edges first; edges inside a facet only when none is left.
+      if(cut.empty())
+        for(Index f : missing)
+          for(int k = 0; k < 3; ++k)
+          {
+            const Index a = pieces[f][k], b = pieces[f][(k + 1) % 3];
+            if(!ws.has_edge(a, b))
+              cut.push_back(edge_key(a, b));
+          }
+      std::sort(cut.begin(), cut.end());
+      cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+      std::size_t failed = 0;
+      for(std::uint64_t e : cut)
+        if(surface.inserted() < budget)
+        {
+          const bool ok = surface.split_edge(Index(e >> 32), Index(e & 0xFFFFFFFFu));
+          failed += !ok;
+          split = ok || split;
+        }
+#ifdef RD_DEBUG_RECOVERY
+      std::fprintf(stderr, "  %zu edges to split, %zu failed\n", cut.size(), failed);
+#endif
+      // Pieces whose edges are all there but which no fill makes: at their
+      // centroid, in the same pass.
+      for(Index f : missing)
+        if(surface.inserted() < budget && ws.has_edge(pieces[f][0], pieces[f][1]) &&
+           ws.has_edge(pieces[f][1], pieces[f][2]) && ws.has_edge(pieces[f][2], pieces[f][0]))
+          split = surface.split_piece(ids[f]) || split;
+      if(!split)
+        break;
+    }
+    report.surface_points = surface.inserted();
+    report.surface_points_left = surface.suppress_all();
+#ifdef RD_DEBUG_RECOVERY
+    std::fprintf(stderr, "surface points: %zu put, %zu left\n", report.surface_points, report.surface_points_left);
+#endif
+    surface.release(hard_faces, hard_edges);
+  }
+  missing = missing_facets(m, [&]() {
+    std::vector<Triple> keys;
+    keys.reserve(facets.size());
+    for(const Triple& t : facets)
+      keys.push_back(sorted_triple(t[0], t[1], t[2]));
+    return keys;
+  }());
+  if(report.surface_points > 0)
+  {
+    // The first rounds counted the facets' edges left; count them again.
+    std::vector<std::uint64_t> left;
+    for(Index f : missing)
+      for(int k = 0; k < 3; ++k)
+        if(!ws.has_edge(facets[f][k], facets[f][(k + 1) % 3]))
+          left.push_back(edge_key(facets[f][k], facets[f][(k + 1) % 3]));
+    std::sort(left.begin(), left.end());
+    report.edges_still_missing = std::size_t(std::unique(left.begin(), left.end()) - left.begin());
+  }
   report.facets_still_missing = missing.size();
   report.counts = ws.counts();
   return missing;

@@ -270,6 +270,8 @@ private:
     return s;
   }
 
+public:
+  /// The unit normal of the triangle f (right-handed), false if it is degenerate.
   bool unit_normal(const Triple& f, double* n) const
   {
     const auto& m = m_ws.mesh();
@@ -324,6 +326,7 @@ private:
     return no_index;
   }
 
+private:
   /*!
    * The 2-3 flip of face `i` of cell `c` (holding `s`) failed: an edge of
    * the face is reflex. Removing that edge so that the two apexes of the

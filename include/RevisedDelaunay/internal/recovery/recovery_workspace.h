@@ -66,7 +66,7 @@ public:
    */
   Recovery_workspace(Working_mesh<Point_3>& m, const Face_set& hard_faces, const Edge_set& hard_edges,
                      std::vector<Index>& kind, Index corners, const GT& traits = GT())
-    : m_(m), m_hard_faces(hard_faces), m_hard_edges(hard_edges), m_kind(kind), m_corners(corners),
+    : m_(m), m_hard_faces(&hard_faces), m_hard_edges(&hard_edges), m_kind(kind), m_corners(corners),
       m_orientation(traits.orientation_3_object())
   {
     m_vcell.assign(m_.points.size(), no_index);
@@ -87,8 +87,22 @@ public:
   const Working_mesh<Point_3>& mesh() const { return m_; }
   const Point_3& point(Index v) const { return m_.points[v]; }
   bool is_free(Index v) const { return v >= m_corners && m_kind[v] == no_index; }
-  bool is_hard_face(const Triple& sorted) const { return m_hard_faces.count(sorted) != 0; }
-  bool is_hard_edge(Index a, Index b) const { return m_hard_edges.count(edge_key(a, b)) != 0; }
+  bool is_hard_face(const Triple& sorted) const { return m_hard_faces->count(sorted) != 0; }
+  bool is_hard_edge(Index a, Index b) const { return m_hard_edges->count(edge_key(a, b)) != 0; }
+
+  /// The `kind` of a point on the surface that the recovery put there and
+  /// will take off again (surface_steiner_points.h): fixed while it is there.
+  static constexpr Index surface_steiner = no_index - 1;
+  bool is_surface_steiner(Index v) const { return m_kind[v] == surface_steiner; }
+  /// Fixes free vertex v on the surface, or frees it again.
+  void set_surface_steiner(Index v, bool on) { m_kind[v] = on ? surface_steiner : no_index; }
+  /// The surface that must stay: its facets (sorted) and edges. The sets are
+  /// the caller's; a recovery that subdivides the surface swaps in its own.
+  void set_hard(const Face_set& faces, const Edge_set& edges)
+  {
+    m_hard_faces = &faces;
+    m_hard_edges = &edges;
+  }
   Recovery_counts& counts() { return m_counts; }
   const Recovery_counts& counts() const { return m_counts; }
   Index vertex_cell(Index v) const { return m_vcell[v]; }
@@ -331,7 +345,7 @@ public:
       if(o.second.uses == 0 && (!may_open || !may_open->count(o.first)))
         return false;
     for(const Triple& f : inner_old)
-      if(!inner_new.count(f) && m_hard_faces.count(f))
+      if(!inner_new.count(f) && m_hard_faces->count(f))
         return false;
     // Fixed vertices and hard edges must stay: in a fresh cell, or in an
     // outer face that keeps its cell beyond.
@@ -363,7 +377,7 @@ public:
           dropped.push_back(v);
         }
         for(int j = i + 1; j < 4; ++j)
-          if(m_hard_edges.count(edge_key(v, m_.cells[c][j])) && !kept_edges.count(edge_key(v, m_.cells[c][j])))
+          if(m_hard_edges->count(edge_key(v, m_.cells[c][j])) && !kept_edges.count(edge_key(v, m_.cells[c][j])))
             return false;
       }
     commit(old, fresh, outer, slots);
@@ -645,8 +659,8 @@ private:
   }
 
   Working_mesh<Point_3>& m_;
-  const Face_set& m_hard_faces;
-  const Edge_set& m_hard_edges;
+  const Face_set* m_hard_faces;
+  const Edge_set* m_hard_edges;
   std::vector<Index>& m_kind;
   Index m_corners;
   typename GT::Orientation_3 m_orientation;

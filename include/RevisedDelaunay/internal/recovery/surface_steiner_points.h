@@ -1,0 +1,653 @@
+// Steiner points put on the surface for a while, then taken off it again:
+// an experimental last resort of the boundary recovery, off by default
+// (Revised_delaunay_options::surface_steiner_points). TetGen's -Y takes its
+// segment points off the same way (Si 2015).
+//
+// A piece edge (the facets are cut into pieces) that no flip, cavity or free
+// point makes is split near its midpoint; a piece whose edges are there but
+// which no fill makes is split at its centroid. Once every piece is a face,
+// each such point p is suppressed: the pieces around p cut its star in two
+// sides; each side is re-filled as a cone from a point pushed off p into it,
+// over the side's link and over the polygons p leaves in its facets,
+// triangulated anew. For a point on its pieces' plane that fill exists for
+// every small enough push (every link face is strictly visible from p, so
+// from points near it, and a point pushed along the sum of the pieces'
+// normals is strictly on its side of each); `replace()` checks every result
+// exactly. What is not proven, and does not always happen on the corpus's
+// failing CAD copies, is that the halving ends with every piece a face
+// (doc/boundary_recovery.md, "Points on the surface, then off it").
+#ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_SURFACE_STEINER_POINTS_H
+#define REVISED_DELAUNAY_INTERNAL_RECOVERY_SURFACE_STEINER_POINTS_H
+
+#include <RevisedDelaunay/internal/recovery/insert_free_point.h>
+#include <RevisedDelaunay/internal/recovery/recover_edges.h>
+#include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
+
+#include <CGAL/number_utils.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+#ifdef RD_DEBUG_RECOVERY
+#include <cstdio>
+// Which check stopped a suppression (numbered in the order of the code).
+#define RD_SUPPRESS_FAIL(why) std::fprintf(stderr, "  suppress %u: fails at check %d\n", p, why)
+#else
+#define RD_SUPPRESS_FAIL(why) (void)0
+#endif
+
+namespace RevisedDelaunay {
+namespace internal {
+
+template <class GT>
+class Surface_steiner_points
+{
+  using Point_3 = typename GT::Point_3;
+  using Cell = std::array<Index, 4>;
+
+public:
+  /*!
+   * Takes over the surface `facets` (outward) as pieces, one per facet, and
+   * makes the workspace keep the pieces instead of the facets until
+   * `release()`.
+   */
+  Surface_steiner_points(Recovery_workspace<GT>& ws, Edge_recovery<GT>& edges, const std::vector<Triple>& facets)
+    : m_ws(ws), m_edges(edges)
+  {
+    m_by_edge.reserve(3 * facets.size() / 2 + 16);
+    for(Index f = 0; f < facets.size(); ++f)
+      add(facets[f], f);
+    m_ws.set_hard(m_hard_faces, m_hard_edges);
+  }
+
+  /// Hands the caller's sets back to the workspace.
+  void release(const Face_set& faces, const Edge_set& edges) { m_ws.set_hard(faces, edges); }
+
+  /// The pieces alive, outward, and their ids (for `split_piece()`).
+  void pieces(std::vector<Triple>& out, std::vector<Index>& ids) const
+  {
+    out.clear();
+    ids.clear();
+    for(Index id = 0; id < m_tri.size(); ++id)
+      if(m_alive[id])
+      {
+        out.push_back(m_tri[id]);
+        ids.push_back(id);
+      }
+  }
+
+  std::size_t inserted() const { return m_points.size(); }
+  std::size_t suppressed() const { return m_suppressed; }
+
+  /// Splits the piece edge (u, w), which is no edge of the mesh, at a point near its midpoint.
+  bool split_edge(Index u, Index w)
+  {
+    const auto it = m_by_edge.find(edge_key(u, w));
+    if(it == m_by_edge.end() || it->second[0] == no_index || it->second[1] == no_index)
+      return false;
+    const std::array<Index, 2> two = it->second;
+    const Point_3 &U = m_ws.point(u), &W = m_ws.point(w);
+    std::vector<Index> near;
+    m_edges.segment_cavity(u, w, near);
+    if(near.empty())
+      m_ws.star(u, near);
+    if(near.empty())
+      return false;
+    // Off the exact midpoint, and a little off the pieces' planes, when that
+    // lies on a face of the mesh (a flat face of the input often is one):
+    // the point need not be on the segment, its suppression removes it.
+    double n[3] = {0, 0, 0}, len = 0;
+    for(Index id : two)
+    {
+      double c[3];
+      if(m_edges.unit_normal(m_tri[id], c))
+        for(int k = 0; k < 3; ++k)
+          n[k] += c[k];
+    }
+    for(int k = 0; k < 3; ++k)
+      len += (CGAL::to_double(W[k]) - CGAL::to_double(U[k])) * (CGAL::to_double(W[k]) - CGAL::to_double(U[k]));
+    len = std::sqrt(len);
+    Index p = no_index;
+    for(double off : {0.0, 1e-7, -1e-7, 1e-5, -1e-5})
+      for(double t : {0.5, 0.5 + 1.0 / 64, 0.5 - 1.0 / 64})
+      {
+        if(p != no_index)
+          break;
+        double q[3];
+        for(int k = 0; k < 3; ++k)
+          q[k] = CGAL::to_double(U[k]) + t * (CGAL::to_double(W[k]) - CGAL::to_double(U[k])) + off * len * n[k];
+        const Point_3 P(q[0], q[1], q[2]);
+        const Index c = m_edges.walk_to(P, near.front());
+        if(c != no_index)
+          near.push_back(c);
+        if(insert_free_point(m_ws, P, near, true))
+        {
+          p = static_cast<Index>(m_ws.mesh().points.size() - 1);
+#ifdef RD_DEBUG_RECOVERY
+          std::fprintf(stderr, "  split %u %u at t %g off %g\n", u, w, t, off);
+#endif
+        }
+      }
+    if(p == no_index)
+    {
+#ifdef RD_DEBUG_RECOVERY
+      std::fprintf(stderr, "  split %u %u: no insertion (%zu cells near)\n", u, w, near.size());
+#endif
+      return false;
+    }
+    fix(p);
+    for(Index id : two)
+    {
+      const Triple t = m_tri[id];
+      int k = 0;
+      while(!((t[k] == u && t[(k + 1) % 3] == w) || (t[k] == w && t[(k + 1) % 3] == u)))
+        ++k;
+      const Index a = t[k], b = t[(k + 1) % 3], x = t[(k + 2) % 3];
+      kill(id);
+      add({a, p, x}, m_parent[id]);
+      add({p, b, x}, m_parent[id]);
+    }
+    return true;
+  }
+
+  /// Whether piece edge (u, w) lies inside one facet (its two pieces share the parent).
+  bool inside_facet(Index u, Index w) const
+  {
+    const auto it = m_by_edge.find(edge_key(u, w));
+    return it != m_by_edge.end() && it->second[0] != no_index && it->second[1] != no_index &&
+           m_parent[it->second[0]] == m_parent[it->second[1]];
+  }
+
+  /*!
+   * A facet's pieces are any triangulation of its points: a piece edge
+   * inside a facet that is no edge of the mesh is flipped to the other
+   * diagonal of its two pieces when that one is an edge and the two
+   * pieces' quadrilateral is convex. Returns the flips made.
+   */
+  std::size_t flip_to_mesh()
+  {
+    std::vector<std::uint64_t> inner;
+    for(const auto& e : m_by_edge)
+      if(e.second[0] != no_index && e.second[1] != no_index && m_parent[e.second[0]] == m_parent[e.second[1]])
+        inner.push_back(e.first);
+    std::sort(inner.begin(), inner.end()); // deterministic
+    std::size_t flips = 0;
+    for(std::uint64_t key : inner)
+    {
+      const auto it = m_by_edge.find(key);
+      if(it == m_by_edge.end() || it->second[0] == no_index || it->second[1] == no_index)
+        continue;
+      const Index u = Index(key >> 32), w = Index(key & 0xFFFFFFFFu);
+      if(m_ws.has_edge(u, w))
+        continue;
+      const std::array<Index, 2> two = it->second;
+      // (u, w, x) and (w, u, y), both outward.
+      Index x = no_index, y = no_index;
+      for(Index id : two)
+      {
+        const Triple& t = m_tri[id];
+        for(int k = 0; k < 3; ++k)
+          if(t[k] == u && t[(k + 1) % 3] == w)
+            x = t[(k + 2) % 3];
+          else if(t[k] == w && t[(k + 1) % 3] == u)
+            y = t[(k + 2) % 3];
+      }
+      if(x == no_index || y == no_index || x == y || !m_ws.has_edge(x, y) || m_by_edge.count(edge_key(x, y)))
+        continue;
+      // Convex: u and w on either side of (x, y), x and y on either side of
+      // (u, w), seen along the pieces' normal (a point N off their plane).
+      double n[3], g[3];
+      if(!m_edges.unit_normal(m_tri[two[0]], n))
+        continue;
+      double len = 0;
+      for(int k = 0; k < 3; ++k)
+      {
+        g[k] = (coordinate(u, k) + coordinate(w, k)) / 2;
+        len = std::max(len, std::abs(coordinate(u, k) - coordinate(w, k)));
+      }
+      const Point_3 N(g[0] + len * n[0], g[1] + len * n[1], g[2] + len * n[2]);
+      const auto& P = m_ws.mesh().points;
+      const CGAL::Orientation ou = m_ws.orient(P[x], P[y], N, P[u]), ow = m_ws.orient(P[x], P[y], N, P[w]);
+      const CGAL::Orientation ox = m_ws.orient(P[u], P[w], N, P[x]), oy = m_ws.orient(P[u], P[w], N, P[y]);
+      if(ou == CGAL::ZERO || ow == CGAL::ZERO || ou == ow || ox == CGAL::ZERO || oy == CGAL::ZERO || ox == oy)
+        continue;
+      const Index parent = m_parent[two[0]];
+      kill(two[0]);
+      kill(two[1]);
+      add({u, y, x}, parent);
+      add({y, w, x}, parent);
+      ++flips;
+    }
+    return flips;
+  }
+
+  /// Splits piece `id`, whose edges are there but which is no face, at its centroid.
+  bool split_piece(Index id)
+  {
+    const Triple t = m_tri[id];
+    double q[3] = {0, 0, 0};
+    for(Index v : t)
+      for(int k = 0; k < 3; ++k)
+        q[k] += CGAL::to_double(m_ws.point(v)[k]) / 3;
+    const Point_3 P(q[0], q[1], q[2]);
+    std::vector<Index> near, star;
+    for(Index v : t)
+    {
+      m_ws.star(v, star);
+      near.insert(near.end(), star.begin(), star.end());
+    }
+    if(near.empty())
+      return false;
+    const Index c = m_edges.walk_to(P, near.front());
+    if(c != no_index)
+      near.push_back(c);
+    if(!insert_free_point(m_ws, P, near, true))
+      return false;
+    const Index p = static_cast<Index>(m_ws.mesh().points.size() - 1);
+    fix(p);
+    kill(id);
+    for(int k = 0; k < 3; ++k)
+      add({t[k], t[(k + 1) % 3], p}, m_parent[id]);
+    return true;
+  }
+
+  /// Suppresses every point put on the surface that can be (latest first,
+  /// then again while that makes progress, at most 4 times); returns how
+  /// many are left.
+  std::size_t suppress_all()
+  {
+    for(int pass = 0, progress = 1; progress && pass < 4; ++pass)
+    {
+      progress = 0;
+      for(auto it = m_points.rbegin(); it != m_points.rend(); ++it)
+        if(m_ws.is_surface_steiner(*it) && suppress(*it))
+        {
+          ++m_suppressed;
+          progress = 1;
+        }
+    }
+    std::size_t left = 0;
+    for(Index p : m_points)
+      if(m_ws.is_surface_steiner(p))
+      {
+        // Still on the surface: a facet of it is missing, and the run says
+        // so; the point is a Steiner point for everything downstream.
+        m_ws.set_surface_steiner(p, false);
+        ++left;
+      }
+    return left;
+  }
+
+private:
+  void fix(Index p)
+  {
+    m_ws.set_surface_steiner(p, true);
+    m_points.push_back(p);
+    --m_ws.counts().steiner_points; // counted apart, as a surface point
+  }
+
+  void add(const Triple& t, Index parent)
+  {
+    const Index id = static_cast<Index>(m_tri.size());
+    m_tri.push_back(t);
+    m_parent.push_back(parent);
+    m_alive.push_back(1);
+    m_hard_faces.insert(sorted_triple(t[0], t[1], t[2]));
+    for(int k = 0; k < 3; ++k)
+    {
+      const std::uint64_t e = edge_key(t[k], t[(k + 1) % 3]);
+      auto& slot = m_by_edge.emplace(e, std::array<Index, 2>{no_index, no_index}).first->second;
+      (slot[0] == no_index ? slot[0] : slot[1]) = id;
+      m_hard_edges.insert(e);
+      if(m_ws.is_surface_steiner(t[k]))
+        m_around[t[k]].push_back(id);
+    }
+  }
+
+  void kill(Index id)
+  {
+    m_alive[id] = 0;
+    const Triple& t = m_tri[id];
+    m_hard_faces.erase(sorted_triple(t[0], t[1], t[2]));
+    for(int k = 0; k < 3; ++k)
+    {
+      const std::uint64_t e = edge_key(t[k], t[(k + 1) % 3]);
+      auto it = m_by_edge.find(e);
+      if(it == m_by_edge.end())
+        continue;
+      for(Index& s : it->second)
+        if(s == id)
+          s = no_index;
+      if(it->second[0] == no_index && it->second[1] == no_index)
+      {
+        m_by_edge.erase(it);
+        m_hard_edges.erase(e);
+      }
+    }
+  }
+
+  double coordinate(Index v, int k) const { return CGAL::to_double(m_ws.point(v)[k]); }
+
+  // Volume over the cube of the RMS edge length, of the cell (a, b, c, d)
+  // made of points `P` (double).
+  static double shape(const std::array<const Point_3*, 4>& P)
+  {
+    double x[4][3];
+    for(int i = 0; i < 4; ++i)
+      for(int k = 0; k < 3; ++k)
+        x[i][k] = CGAL::to_double((*P[i])[k]);
+    double e2 = 0;
+    for(int i = 0; i < 4; ++i)
+      for(int j = i + 1; j < 4; ++j)
+        for(int k = 0; k < 3; ++k)
+          e2 += (x[i][k] - x[j][k]) * (x[i][k] - x[j][k]);
+    double d[3][3];
+    for(int i = 0; i < 3; ++i)
+      for(int k = 0; k < 3; ++k)
+        d[i][k] = x[i + 1][k] - x[0][k];
+    const double vol = d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) -
+                       d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+                       d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]);
+    const double rms = std::sqrt(e2 / 6);
+    return std::max(vol / (rms * rms * rms), std::numeric_limits<double>::min());
+  }
+
+  /*!
+   * Triangulates the polygon r[0..n-1] (outward order, closed by r[n-1] ->
+   * r[0]) so that each triangle makes a positive cell with `out` over it
+   * and with `in` under it; the best worst shape wins (dynamic programming
+   * over the chains). Appends both cells of each triangle to `fresh`, and
+   * the triangles to `tris`.
+   */
+  bool triangulate(const std::vector<Index>& r, Index out, Index in, std::vector<Cell>& fresh,
+                   std::vector<Triple>& tris) const
+  {
+    const int n = int(r.size());
+    if(n < 3)
+      return false;
+    const double none = -std::numeric_limits<double>::infinity();
+    std::vector<double> best(std::size_t(n * n), none);
+    std::vector<int> split(std::size_t(n * n), -1);
+    auto at = [n](int i, int j) { return std::size_t(i * n + j); };
+    for(int i = 0; i + 1 < n; ++i)
+      best[at(i, i + 1)] = std::numeric_limits<double>::infinity();
+    const auto& P = m_ws.mesh().points;
+    for(int len = 2; len < n; ++len)
+      for(int i = 0; i + len < n; ++i)
+      {
+        const int j = i + len;
+        for(int k = i + 1; k < j; ++k)
+        {
+          const double s = std::min(best[at(i, k)], best[at(k, j)]);
+          if(!(s > best[at(i, j)]))
+            continue;
+          if(m_ws.orient(r[i], r[k], r[j], out) != CGAL::POSITIVE ||
+             m_ws.orient(r[i], r[j], r[k], in) != CGAL::POSITIVE)
+            continue;
+          const double t = std::min(shape({&P[r[i]], &P[r[k]], &P[r[j]], &P[out]}),
+                                    shape({&P[r[i]], &P[r[j]], &P[r[k]], &P[in]}));
+          if(std::min(s, t) > best[at(i, j)])
+          {
+            best[at(i, j)] = std::min(s, t);
+            split[at(i, j)] = k;
+          }
+        }
+      }
+    if(!(best[at(0, n - 1)] > 0))
+      return false;
+    std::vector<std::array<int, 2>> chains{{0, n - 1}};
+    while(!chains.empty())
+    {
+      const auto ch = chains.back();
+      chains.pop_back();
+      if(ch[1] - ch[0] < 2)
+        continue;
+      const int k = split[at(ch[0], ch[1])];
+      fresh.push_back(Cell{r[ch[0]], r[k], r[ch[1]], out});
+      fresh.push_back(Cell{r[ch[0]], r[ch[1]], r[k], in});
+      tris.push_back(Triple{r[ch[0]], r[k], r[ch[1]]});
+      chains.push_back({ch[0], k});
+      chains.push_back({k, ch[1]});
+    }
+    return true;
+  }
+
+  // Takes surface point p off the surface (see the top of the file).
+  bool suppress(Index p)
+  {
+    const auto& m = m_ws.mesh();
+    // The pieces around p, each a face, rotated to (p, x, y).
+    std::vector<Index> ids;
+    {
+      const auto it = m_around.find(p);
+      if(it == m_around.end())
+        { RD_SUPPRESS_FAIL(1); return false; }
+      for(Index id : it->second)
+        if(m_alive[id] && std::find(ids.begin(), ids.end(), id) == ids.end())
+          ids.push_back(id);
+    }
+    if(ids.size() < 3)
+      { RD_SUPPRESS_FAIL(2); return false; }
+    std::vector<Triple> fan;
+    Face_set separators;
+    for(Index id : ids)
+    {
+      Triple t = m_tri[id];
+      while(t[0] != p)
+        t = Triple{t[1], t[2], t[0]};
+      if(!m_ws.has_face(t[0], t[1], t[2]))
+        { RD_SUPPRESS_FAIL(3); return false; }
+      fan.push_back(t);
+      separators.insert(sorted_triple(t[0], t[1], t[2]));
+    }
+    // The star's two sides, apart across the pieces.
+    std::vector<Index> star;
+    m_ws.star(p, star);
+    std::unordered_map<Index, int> side;
+    for(Index c : star)
+      side.emplace(c, -1);
+    int sides = 0;
+    for(Index s : star)
+    {
+      if(side[s] >= 0)
+        continue;
+      std::vector<Index> stack{s};
+      side[s] = sides;
+      while(!stack.empty())
+      {
+        const Index c = stack.back();
+        stack.pop_back();
+        for(int i = 0; i < 4; ++i)
+        {
+          const Index nb = m.neighbors[c][i];
+          if(m.cells[c][i] == p || nb == no_index)
+            continue;
+          auto it = side.find(nb);
+          if(it == side.end() || it->second >= 0 || separators.count(m.face(c, i)))
+            continue;
+          it->second = sides;
+          stack.push_back(nb);
+        }
+      }
+      ++sides;
+    }
+    if(sides != 2)
+      { RD_SUPPRESS_FAIL(4); return false; }
+    // Which side is outside the pieces: the apex of a cell on a piece lies
+    // over it (outward) or under it.
+    int out_side = -1;
+    for(const Triple& t : fan)
+      for(Index c : star)
+      {
+        if(m.index_of(c, t[1]) < 0 || m.index_of(c, t[2]) < 0)
+          continue;
+        Index apex = no_index;
+        for(Index v : m.cells[c])
+          if(v != t[0] && v != t[1] && v != t[2])
+            apex = v;
+        const int s = m_ws.orient(t[0], t[1], t[2], apex) == CGAL::POSITIVE ? side[c] : 1 - side[c];
+        if(out_side >= 0 && s != out_side)
+          { RD_SUPPRESS_FAIL(5); return false; } // the pieces do not agree: not a surface around p
+        out_side = s;
+      }
+    if(out_side < 0)
+      { RD_SUPPRESS_FAIL(6); return false; }
+    // The push: along the sum of the pieces' outward unit normals.
+    double n[3] = {0, 0, 0};
+    double reach = std::numeric_limits<double>::infinity();
+    for(const Triple& t : fan)
+    {
+      double u[3], w[3], c[3];
+      for(int k = 0; k < 3; ++k)
+      {
+        u[k] = coordinate(t[1], k) - coordinate(p, k);
+        w[k] = coordinate(t[2], k) - coordinate(p, k);
+      }
+      c[0] = u[1] * w[2] - u[2] * w[1];
+      c[1] = u[2] * w[0] - u[0] * w[2];
+      c[2] = u[0] * w[1] - u[1] * w[0];
+      const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+      if(l > 0)
+        for(int k = 0; k < 3; ++k)
+          n[k] += c[k] / l;
+      reach = std::min({reach, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]),
+                        std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])});
+    }
+    const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if(!(nl > 0) || !(reach > 0) || !std::isfinite(reach))
+      { RD_SUPPRESS_FAIL(7); return false; }
+    // The polygons p leaves in its facets: the pieces' far edges (x -> y)
+    // of each facet, chained in outward order.
+    std::unordered_map<Index, std::vector<std::array<Index, 2>>> by_parent;
+    std::vector<Index> parents;
+    for(std::size_t k = 0; k < fan.size(); ++k)
+    {
+      const Index f = m_parent[ids[k]];
+      if(!by_parent.count(f))
+        parents.push_back(f);
+      by_parent[f].push_back({fan[k][1], fan[k][2]});
+    }
+    std::vector<std::vector<Index>> polygons;
+    for(Index f : parents)
+    {
+      const auto& links = by_parent[f];
+      std::unordered_map<Index, Index> next;
+      std::unordered_set<Index> heads;
+      for(const auto& e : links)
+      {
+        if(!next.emplace(e[0], e[1]).second)
+          { RD_SUPPRESS_FAIL(8); return false; }
+        heads.insert(e[1]);
+      }
+      Index start = links.front()[0];
+      for(const auto& e : links)
+        if(!heads.count(e[0]))
+          start = e[0]; // an open chain (p on the facet's edge) starts where nothing ends
+      std::vector<Index> r{start};
+      for(std::size_t guard = 0; guard < links.size(); ++guard)
+      {
+        const auto it = next.find(r.back());
+        if(it == next.end())
+          break;
+        if(it->second == start)
+          break; // closed (p inside the facet)
+        r.push_back(it->second);
+      }
+      if(r.size() != links.size() + 1 && r.size() != links.size())
+        { RD_SUPPRESS_FAIL(9); return false; }
+      polygons.push_back(r);
+    }
+    if(polygons.size() > 2)
+      { RD_SUPPRESS_FAIL(10); return false; }
+
+    // Take p off the surface for the try; put it back if no push works.
+    std::vector<std::uint64_t> spokes;
+    for(const Triple& t : fan)
+      for(Index x : {t[1], t[2]})
+        spokes.push_back(edge_key(p, x));
+    std::sort(spokes.begin(), spokes.end());
+    spokes.erase(std::unique(spokes.begin(), spokes.end()), spokes.end());
+    for(const Triple& t : fan)
+      m_hard_faces.erase(sorted_triple(t[0], t[1], t[2]));
+    for(std::uint64_t e : spokes)
+      m_hard_edges.erase(e);
+    m_ws.set_surface_steiner(p, false);
+
+    bool done = false;
+    std::vector<Triple> tris;
+    for(int halving = 1; halving <= 40 && !done; ++halving)
+    {
+      const double delta = reach * std::ldexp(1.0, -halving);
+      double qo[3], qi[3];
+      for(int k = 0; k < 3; ++k)
+      {
+        qo[k] = coordinate(p, k) + delta * n[k] / nl;
+        qi[k] = coordinate(p, k) - delta * n[k] / nl;
+      }
+      const Index out = m_ws.add_point(Point_3(qo[0], qo[1], qo[2]));
+      const Index in = m_ws.add_point(Point_3(qi[0], qi[1], qi[2]));
+      std::vector<Cell> fresh;
+      for(Index c : star)
+      {
+        Cell t = m.cells[c];
+        t[m.index_of(c, p)] = side[c] == out_side ? out : in;
+        fresh.push_back(t);
+      }
+      tris.clear();
+      bool ok = true;
+      for(const auto& r : polygons)
+        ok = ok && triangulate(r, out, in, fresh, tris);
+      if(ok && m_ws.replace(star, fresh))
+      {
+        done = true;
+        m_ws.counts().steiner_points += 2;
+        --m_ws.counts().free_points_dropped; // p, which is no free point
+        break;
+      }
+      m_ws.remove_last_point();
+      m_ws.remove_last_point();
+    }
+    if(!done)
+    {
+      for(const Triple& t : fan)
+        m_hard_faces.insert(sorted_triple(t[0], t[1], t[2]));
+      for(std::uint64_t e : spokes)
+        m_hard_edges.insert(e);
+      m_ws.set_surface_steiner(p, true);
+      { RD_SUPPRESS_FAIL(11); return false; }
+    }
+    // The facets' new pieces, each triangle in the parent whose polygon it tiles.
+    std::size_t next_tri = 0;
+    std::vector<Index> tri_parent;
+    for(std::size_t k = 0; k < polygons.size(); ++k)
+      for(std::size_t j = 0; j + 2 < polygons[k].size(); ++j)
+        tri_parent.push_back(parents[k]);
+    for(Index id : ids)
+      kill(id);
+    for(const Triple& t : tris)
+      add(t, tri_parent[next_tri++]);
+    return true;
+  }
+
+  Recovery_workspace<GT>& m_ws;
+  Edge_recovery<GT>& m_edges;
+  std::vector<Triple> m_tri;
+  std::vector<Index> m_parent;
+  std::vector<char> m_alive;
+  std::unordered_map<std::uint64_t, std::array<Index, 2>> m_by_edge;
+  std::unordered_map<Index, std::vector<Index>> m_around; // surface point -> pieces
+  std::vector<Index> m_points;                            // surface points, in order
+  std::size_t m_suppressed = 0;
+  Face_set m_hard_faces;
+  Edge_set m_hard_edges;
+};
+
+} // namespace internal
+} // namespace RevisedDelaunay
+
+#endif // REVISED_DELAUNAY_INTERNAL_RECOVERY_SURFACE_STEINER_POINTS_H
