@@ -449,6 +449,9 @@ private:
   // A tet's smallest altitude is at most that of each of its faces; an ear
   // over a ridge of dihedral angle t reaches about sin(t) of its faces'.
   static constexpr double ear_thickness = 0.9;
+  // A re-fill of an ear must beat the cells it replaces by this factor, so
+  // that rounding cannot make two re-fills undo each other.
+  static constexpr double ear_gain = 1 + 1e-3;
 
   // See Sliver_options::thicken_boundary_ears. Thinnest ear first (ties by
   // slot: deterministic); each is re-filled at most once.
@@ -526,7 +529,7 @@ private:
         double altitude = std::numeric_limits<double>::infinity();
         for(const auto& f : cavity_faces(ws.mesh(), cavity))
           altitude = std::min(altitude, min_altitude(P[f[0]], P[f[1]], P[f[2]], q));
-        if(altitude > best_altitude && altitude > cells_min_altitude(cavity.data(), cavity.size()) * (1 + 1e-3))
+        if(altitude > best_altitude && altitude > cells_min_altitude(cavity.data(), cavity.size()) * ear_gain)
         {
           best_altitude = altitude;
           best_cavity = cavity;
@@ -581,7 +584,7 @@ private:
       // the guards over the two cells the flip replaces
       const Index pair[2] = {c, n};
       if(ok && worst >= std::min({ws.min_dihedral(c), ws.min_dihedral(n), m_min_dihedral}) &&
-         altitude > best_altitude && altitude > cells_min_altitude(pair, 2) * (1 + 1e-3))
+         altitude > best_altitude && altitude > cells_min_altitude(pair, 2) * ear_gain)
       {
         best_altitude = altitude;
         flip_cells = fresh;
