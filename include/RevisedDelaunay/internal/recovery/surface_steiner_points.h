@@ -502,21 +502,17 @@ private:
     double reach = std::numeric_limits<double>::infinity();
     for(const Triple& t : fan)
     {
-      double u[3], w[3], c[3];
-      for(int k = 0; k < 3; ++k)
-      {
-        u[k] = coordinate(t[1], k) - coordinate(p, k);
-        w[k] = coordinate(t[2], k) - coordinate(p, k);
-      }
-      c[0] = u[1] * w[2] - u[2] * w[1];
-      c[1] = u[2] * w[0] - u[0] * w[2];
-      c[2] = u[0] * w[1] - u[1] * w[0];
-      const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-      if(l > 0)
+      double c[3];
+      if(m_edges.unit_normal(t, c))
         for(int k = 0; k < 3; ++k)
-          n[k] += c[k] / l;
-      reach = std::min({reach, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]),
-                        std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])});
+          n[k] += c[k];
+      for(Index x : {t[1], t[2]})
+      {
+        double d2 = 0;
+        for(int k = 0; k < 3; ++k)
+          d2 += (coordinate(x, k) - coordinate(p, k)) * (coordinate(x, k) - coordinate(p, k));
+        reach = std::min(reach, std::sqrt(d2));
+      }
     }
     const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if(!(nl > 0) || !(reach > 0) || !std::isfinite(reach))
