@@ -5,9 +5,10 @@
 // top. Prints frames per second and CG iterations per frame; writes a short
 // VTU time series (a .pvd that ParaView opens) with --output.
 //
-//   rd_corotational_fem MESH [--frames N] [--unit mm|cm|m] [--output DIR] [--threads N]
+//   rd_corotational_fem MESH [--frames N] [--unit mm|cm|m] [--preconditioner P] [--output DIR] [--threads N]
 #include "cli_common.h"
 #include "cli_simulation.h"
+#include "fem_solver.h"
 
 #include <RevisedDelaunay/compute_simulation_fitness_3.h>
 #include <RevisedDelaunay/read_mesh.h>
@@ -15,13 +16,11 @@
 
 
 #ifdef CGAL_LINKED_WITH_TBB
-#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 #endif
 
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
 
 #include <chrono>
 #include <cmath>
@@ -34,6 +33,8 @@
 
 using namespace RevisedDelaunay;
 namespace sim = RevisedDelaunay::internal::simulation;
+using rd_fem::conjugate_gradients;
+using rd_fem::for_range;
 
 namespace {
 
@@ -45,101 +46,17 @@ const char* usage =
     "  --material E,nu,rho  (default: 3000,0.45,1000)\n"
     "  --cg-tolerance T   CG's residual per frame, relative to the full pull's impulse (default: 1e-4)\n"
     "  --cg-iterations N  cap CG's iterations per frame, as real-time simulators do (default: none)\n"
-    "  --preconditioner jacobi|ichol  CG's: the diagonal, or the incomplete Cholesky factor of the\n"
-    "                     first frame's matrix, kept (default: jacobi)\n"
+    "  --preconditioner two-level|jacobi|ichol|cholesky  CG's (default: two-level):\n"
+    "                     two-level: block Jacobi plus the rigid motions of vertex groups, solved\n"
+    "                     exactly (built on the first frame's matrix, kept);\n"
+    "                     jacobi: the diagonal; ichol / cholesky: the incomplete / complete\n"
+    "                     Cholesky factor of the first frame's matrix, kept\n"
+    "  --aggregate N      two-level: about N vertices per group (default: 48)\n"
+    "  --refactor-after N two-level, cholesky: rebuild after a frame that took more than N\n"
+    "                     iterations (default: never)\n"
     "  --output DIR       write DIR/frame_K.vtu every 10 frames and DIR/series.pvd\n"
     "  --threads N        threads for the element loop (default: all)\n"
     "  --quiet            no progress on stderr\n";
-
-template <class F>
-void for_range(std::size_t n, const F& f)
-{
-#ifdef CGAL_LINKED_WITH_TBB
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& r) {
-    for(std::size_t i = r.begin(); i != r.end(); ++i)
-      f(i);
-  });
-#else
-  for(std::size_t i = 0; i < n; ++i)
-    f(i);
-#endif
-}
-
-// sum_i f(i), in a fixed association order whatever the thread count.
-template <class F>
-double sum_range(std::size_t n, const F& f)
-{
-#ifdef CGAL_LINKED_WITH_TBB
-  return tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<std::size_t>(0, n, 1024), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& r, double acc) {
-        for(std::size_t i = r.begin(); i != r.end(); ++i)
-          acc += f(i);
-        return acc;
-      },
-      [](double a, double b) { return a + b; });
-#else
-  double acc = 0;
-  for(std::size_t i = 0; i < n; ++i)
-    acc += f(i);
-  return acc;
-#endif
-}
-
-// y = A x for the symmetric A in compressed columns: column i is row i, so
-// each thread writes its own rows.
-void multiply(const sim::Sparse_matrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y)
-{
-  const int* outer = a.outerIndexPtr();
-  const int* inner = a.innerIndexPtr();
-  const double* value = a.valuePtr();
-  for_range(std::size_t(a.cols()), [&](std::size_t i) {
-    double acc = 0;
-    for(int k = outer[i]; k < outer[i + 1]; ++k)
-      acc += value[k] * x[inner[k]];
-    y[Eigen::Index(i)] = acc;
-  });
-}
-
-// Preconditioned CG from the guess in `x` until the residual is below
-// `tolerance` times `scale` (the load's norm: a residual relative to the
-// right-hand side alone would tighten as the body comes to rest), or
-// `max_iterations`; returns the iterations. `precondition(r, z)` sets z = P^-1 r.
-template <class Preconditioner>
-std::size_t conjugate_gradients(const sim::Sparse_matrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                                double tolerance, double scale, std::size_t max_iterations,
-                                const Preconditioner& precondition, double& residual)
-{
-  const std::size_t n = std::size_t(b.size());
-  Eigen::VectorXd r(b.size()), z(b.size()), p(b.size()), q(b.size());
-  multiply(a, x, q);
-  for_range(n, [&](std::size_t i) { r[Eigen::Index(i)] = b[Eigen::Index(i)] - q[Eigen::Index(i)]; });
-  precondition(r, z);
-  p = z;
-  const double b_norm = scale;
-  double rz = sum_range(n, [&](std::size_t i) { return r[Eigen::Index(i)] * z[Eigen::Index(i)]; });
-  for(std::size_t it = 0; it < max_iterations; ++it)
-  {
-    const double r_norm = std::sqrt(sum_range(n, [&](std::size_t i) { return r[Eigen::Index(i)] * r[Eigen::Index(i)]; }));
-    residual = r_norm / b_norm;
-    if(r_norm <= tolerance * b_norm)
-      return it;
-    multiply(a, p, q);
-    const double alpha = rz / sum_range(n, [&](std::size_t i) { return p[Eigen::Index(i)] * q[Eigen::Index(i)]; });
-    for_range(n, [&](std::size_t i) {
-      x[Eigen::Index(i)] += alpha * p[Eigen::Index(i)];
-      r[Eigen::Index(i)] -= alpha * q[Eigen::Index(i)];
-    });
-    precondition(r, z);
-    const double rz_new = sum_range(n, [&](std::size_t i) { return r[Eigen::Index(i)] * z[Eigen::Index(i)]; });
-    const double beta = rz_new / rz;
-    rz = rz_new;
-    for_range(n, [&](std::size_t i) { p[Eigen::Index(i)] = z[Eigen::Index(i)] + beta * p[Eigen::Index(i)]; });
-  }
-  const double r_norm = std::sqrt(sum_range(n, [&](std::size_t i) { return r[Eigen::Index(i)] * r[Eigen::Index(i)]; }));
-  residual = r_norm / b_norm;
-  return max_iterations;
-}
 
 // The rotation of the polar decomposition F = R S, by Higham's iteration
 // X <- (X + X^-T) / 2 (quadratic; a few steps from F). An inverted element
@@ -176,8 +93,10 @@ int main(int argc, char** argv)
   int frames = 90, threads = 0;
   bool quiet = false;
   double cg_tolerance = 1e-4;
-  std::string preconditioner = "jacobi";
+  std::string preconditioner = "two-level";
+  std::size_t per_aggregate = 48;
   long cg_max_iterations = 0;
+  std::size_t refactor_after = std::size_t(-1) / 2;
   Soft_tissue_material material;
   Length_unit unit = Length_unit::metre;
   try
@@ -196,9 +115,13 @@ int main(int argc, char** argv)
       else if(a == "--preconditioner")
       {
         preconditioner = value();
-        if(preconditioner != "jacobi" && preconditioner != "ichol")
-          throw rd_cli::Usage_error("--preconditioner expects jacobi or ichol");
+        if(preconditioner != "jacobi" && preconditioner != "ichol" && preconditioner != "cholesky" && preconditioner != "two-level")
+          throw rd_cli::Usage_error("--preconditioner expects two-level, jacobi, ichol or cholesky");
       }
+      else if(a == "--aggregate")
+        per_aggregate = std::size_t(std::max(1L, rd_cli::parse_int(a, value())));
+      else if(a == "--refactor-after")
+        refactor_after = std::size_t(rd_cli::parse_int(a, value()));
       else if(a == "--output")
         output = value();
       else if(a == "--threads")
@@ -249,9 +172,6 @@ int main(int argc, char** argv)
       rest_inverse[e] = dm.inverse();
     }
     const sim::Lame_parameters lame = sim::lame_parameters(material.young_modulus, material.poisson_ratio);
-    std::vector<sim::Matrix12d> ke(m);
-    for(std::size_t e = 0; e < m; ++e)
-      ke[e] = sim::element_stiffness(tets[e], lame);
     const std::vector<double> mass = sim::lumped_masses(n, mesh.cells, tets, material.density);
 
     // Clamped: the lowest 5% in z. Pulled: the boundary vertices within a
@@ -288,13 +208,21 @@ int main(int argc, char** argv)
     const double dt = 1.0 / 30, alpha = 0.5, beta = 0.01; // Rayleigh damping D = alpha M + beta K
     std::vector<Eigen::Vector3d> x = rest;
     Eigen::VectorXd velocity = Eigen::VectorXd::Zero(Eigen::Index(3 * n));
+    // CG's guess: the velocities extrapolated from the last two frames
+    // (2 v - v_prev, a fifth fewer iterations); with a cap on the
+    // iterations the last frame's, as the extrapolation's error would not
+    // be removed and the run drifted away (doc/simulation.md).
+    const bool extrapolate = cg_max_iterations <= 0;
+    Eigen::VectorXd previous_velocity = velocity;
     sim::Block_matrix_3 system(n, mesh.cells);
-    std::vector<Eigen::Matrix3d> rotation(m);
+    std::vector<std::array<Eigen::Vector3d, 4>> rotated_gradient(m);
     std::vector<Eigen::Matrix<double, 12, 1>> element_force(m);
-    std::vector<std::array<Eigen::Matrix3d, 16>> rotated(m); // k_scale R K_pq R^T
     const double k_scale = dt * beta + dt * dt;
     const std::size_t n3 = 3 * n;
     Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> ichol;
+    Eigen::SimplicialLDLT<sim::Sparse_matrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    std::size_t builds = 0; // of a kept preconditioner
+    rd_fem::Two_level_preconditioner two_level;
     // Each vertex's tets, its place in them and where their blocks go in
     // the vertex's columns: found once, not per frame.
     struct Incidence
@@ -317,7 +245,8 @@ int main(int argc, char** argv)
     if(!output.empty())
       std::filesystem::create_directories(output);
     std::vector<std::pair<int, std::string>> written;
-    std::size_t total_iterations = 0, max_iterations = 0;
+    std::size_t total_iterations = 0, max_iterations = 0, last_iterations = 0;
+    double element_seconds = 0, assembly_seconds = 0, solve_seconds = 0, setup_seconds = 0;
     double residual = 0, worst_residual = 0;
     // The load's impulse per frame at full pull, the scale of CG's residual.
     const double load_norm = dt * pull_total / std::sqrt(double(std::max<std::size_t>(n_pulled, 1)));
@@ -325,25 +254,38 @@ int main(int argc, char** argv)
     const auto start = std::chrono::steady_clock::now();
     for(int frame = 0; frame < frames; ++frame)
     {
-      // Rotations, and each element's rotated stiffness and force term
-      // R K (R^T x - X) written as K_R x - f0.
+      auto lap = std::chrono::steady_clock::now();
+      auto split = [&](double& acc) {
+        const auto now = std::chrono::steady_clock::now();
+        acc += std::chrono::duration<double>(now - lap).count();
+        lap = now;
+      };
+      // Each element's rotation R and, in the rotated frame, the linear
+      // elastic force of u = R^T x - X: with H = sum_b u_b g_b^T (g the
+      // shape gradients), node a gets V sigma g_a, sigma = lambda tr(H) I +
+      // mu (H + H^T): K u without the 12x12 K. The rotated stiffness
+      // R K_ab R^T = V (lambda h_a h_b^T + mu h_b h_a^T + mu (h_a . h_b) I)
+      // needs only the rotated gradients h = R g (R I R^T = I), kept here
+      // and used by the assembly.
       for_range(m, [&](std::size_t e) {
         const auto& c = mesh.cells[e];
         Eigen::Matrix3d ds;
         for(int k = 0; k < 3; ++k)
           ds.col(k) = x[c[k + 1]] - x[c[0]];
-        rotation[e] = rotation_of(ds * rest_inverse[e]);
-        Eigen::Matrix<double, 12, 1> xr;
-        for(int a = 0; a < 4; ++a)
-          xr.segment<3>(3 * a) = rotation[e].transpose() * x[c[a]] - rest[c[a]];
-        const Eigen::Matrix<double, 12, 1> local = ke[e] * xr;
-        for(int a = 0; a < 4; ++a)
-          element_force[e].segment<3>(3 * a) = rotation[e] * local.segment<3>(3 * a); // elastic force, negated
-        for(int p = 0; p < 4; ++p)
-          for(int q = p; q < 4; ++q) // K is symmetric: block (q, p) is (p, q)^T
-            rotated[e][std::size_t(4 * p + q)] =
-                k_scale * (rotation[e] * ke[e].block<3, 3>(3 * p, 3 * q) * rotation[e].transpose());
+        const Eigen::Matrix3d r = rotation_of(ds * rest_inverse[e]);
+        Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+        for(int b = 0; b < 4; ++b)
+          h.noalias() += (r.transpose() * x[c[b]] - rest[c[b]]) * tets[e].gradient[std::size_t(b)].transpose();
+        Eigen::Matrix3d sigma = lame.mu * (h + h.transpose());
+        sigma.diagonal().array() += lame.lambda * h.trace();
+        for(int b = 0; b < 4; ++b)
+        {
+          const Eigen::Vector3d& g = tets[e].gradient[std::size_t(b)];
+          element_force[e].segment<3>(3 * b) = r * (tets[e].volume * (sigma * g)); // elastic force, negated
+          rotated_gradient[e][std::size_t(b)] = r * g;
+        }
       });
+      split(element_seconds);
       // Linearized implicit Euler, f_el(x + dt v') ~ f_el(x) - dt K_R v':
       // ((1 + dt alpha) M + (dt beta + dt^2) K_R) v' = M v + dt (f_el(x) + f_ext).
       // Assembled by column blocks (a vertex's), each from the vertex's own
@@ -364,13 +306,16 @@ int main(int argc, char** argv)
           {
             if(fixed[v] || fixed[c[p]])
               continue;
-            const Eigen::Matrix3d& k = p <= in.q ? rotated[in.cell][std::size_t(4 * p + in.q)]
-                                                 : rotated[in.cell][std::size_t(4 * in.q + p)];
-            const bool transposed = p > in.q;
+            // Block (p, q) of k_scale R K R^T, q being v's place in the tet.
+            const auto& h = rotated_gradient[in.cell];
+            const Eigen::Vector3d& hp = h[std::size_t(p)];
+            const Eigen::Vector3d& hq = h[std::size_t(in.q)];
+            const double w = k_scale * tets[in.cell].volume;
+            const double l = w * lame.lambda, u = w * lame.mu, d = u * hp.dot(hq);
             double* block = values + in.offset[p];
             for(int col = 0; col < 3; ++col)
               for(int row = 0; row < 3; ++row)
-                block[col * stride + row] += transposed ? k(col, row) : k(row, col);
+                block[col * stride + row] += l * hp[row] * hq[col] + u * hq[row] * hp[col] + (row == col ? d : 0.0);
           }
           f -= dt * element_force[in.cell].segment<3>(3 * in.q);
         }
@@ -385,6 +330,14 @@ int main(int argc, char** argv)
         if(pulled[v])
           rhs(Eigen::Index(3 * v + 2)) += dt * ramp * pull_total / double(n_pulled);
       }
+      if(extrapolate)
+        for_range(n3, [&](std::size_t i) {
+          const Eigen::Index k = Eigen::Index(i);
+          const double v = velocity[k];
+          velocity[k] = 2 * v - previous_velocity[k];
+          previous_velocity[k] = v;
+        });
+      split(assembly_seconds);
       std::size_t iterations;
       if(preconditioner == "jacobi")
       {
@@ -399,17 +352,51 @@ int main(int argc, char** argv)
                                          },
                                          residual);
       }
+      else if(preconditioner == "two-level")
+      {
+        if(frame == 0 || (refactor_after > 0 && last_iterations > refactor_after))
+        {
+          two_level.build(a, x, fixed, per_aggregate);
+          split(setup_seconds);
+          ++builds;
+        }
+        iterations = conjugate_gradients(
+            a, rhs, velocity, cg_tolerance, load_norm, cg_cap,
+            [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { two_level.apply(r, z); }, residual);
+      }
+      else if(preconditioner == "cholesky")
+      {
+        // The complete factor: few iterations, but its triangular solves
+        // are serial and its fill large (measured in doc/simulation.md).
+        if(frame == 0)
+          ldlt.analyzePattern(a);
+        if(frame == 0 || (refactor_after > 0 && last_iterations > refactor_after))
+        {
+          ldlt.factorize(a);
+          ++builds;
+          split(setup_seconds);
+        }
+        iterations = conjugate_gradients(
+            a, rhs, velocity, cg_tolerance, load_norm, cg_cap,
+            [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { z = ldlt.solve(r); }, residual);
+      }
       else
       {
         // Incomplete Cholesky of the first frame's system, kept: the rotated
         // stiffness stays close to it while the rotations are moderate.
         if(frame == 0)
+        {
           ichol.compute(a);
+          split(setup_seconds);
+          ++builds;
+        }
         iterations = conjugate_gradients(
             a, rhs, velocity, cg_tolerance, load_norm, cg_cap,
             [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { z = ichol.solve(r); }, residual);
       }
+      split(solve_seconds);
       total_iterations += iterations;
+      last_iterations = iterations;
       worst_residual = std::max(worst_residual, residual);
       max_iterations = std::max(max_iterations, iterations);
       for(std::size_t v = 0; v < n; ++v)
@@ -454,6 +441,14 @@ int main(int argc, char** argv)
               << " / " << max_iterations << " |\n"
               << "| CG tolerance (of the full pull's impulse) / cap | " << cg_tolerance << " / "
               << (cg_max_iterations > 0 ? std::to_string(cg_max_iterations) : std::string("none")) << " |\n"
+              << "| CG's guess | " << (extrapolate ? "2 v - v_prev" : "v") << " |\n"
+              << "| preconditioner / builds | " << preconditioner
+              << (preconditioner == "two-level" ? " (" + std::to_string(two_level.aggregates()) + " groups)" : std::string())
+              << " / " << builds << " |\n"
+              << "| preconditioner setup (s) | " << rd_cli::figure(setup_seconds, 3) << " |\n"
+              << "| frames per second, setup excluded | " << rd_cli::figure(frames / (seconds - setup_seconds), 4) << " |\n"
+              << "| ms per frame: elements / assembly / solve | " << rd_cli::figure(1e3 * element_seconds / frames, 3) << " / "
+              << rd_cli::figure(1e3 * assembly_seconds / frames, 3) << " / " << rd_cli::figure(1e3 * solve_seconds / frames, 3) << " |\n"
               << "| worst residual at a frame's end | " << rd_cli::figure(worst_residual, 3) << " |\n"
               << "| largest lift of the pulled vertices (m) | " << rd_cli::figure(lift, 4) << " |\n"
               << "| tets inverted at the end | " << inverted << " |\n";

@@ -41,4 +41,24 @@ if(TARGET rd_corotational_fem)
             $<TARGET_FILE:rd_corotational_fem> ${rd_simulate_out}/fem_series ${rd_simulate_out}/revised.mesh)
   set_tests_properties(cli.rd_corotational_fem.sphere PROPERTIES DEPENDS cli.rd_simulate.revised_sphere_and_meshio
     PASS_REGULAR_EXPRESSION "frames per second")
+  # The preconditioners change the iterations, not the motion: on the sphere
+  # in cm (stiff, as the liver in mm is), the two-level one (the default)
+  # and the diagonal give the lift of a solve to 1e-8 within 1e-3, the
+  # two-level one in fewer iterations; the guess is extrapolated only
+  # without a cap on the iterations.
+  add_test(NAME cli.rd_corotational_fem.preconditioners_agree
+    COMMAND /usr/bin/python3 -c "import subprocess,sys,re
+def run(*a):
+    p=subprocess.run([sys.argv[1],sys.argv[2],'--frames','30','--unit','cm','--quiet',*a],capture_output=True,text=True); assert p.returncode==0, p.stderr; return p.stdout
+def fig(out,name): return re.search(r'\\| '+re.escape(name)+r' \\| ([^|]+) \\|',out).group(1).strip()
+two=run(); jac=run('--preconditioner','jacobi'); capped=run('--cg-iterations','5'); ref=run('--preconditioner','jacobi','--cg-tolerance','1e-8')
+lt=float(fig(two,'largest lift of the pulled vertices (m)')); lj=float(fig(jac,'largest lift of the pulled vertices (m)'))
+it=float(fig(two,'CG iterations per frame (mean / max)').split('/')[0]); ij=float(fig(jac,'CG iterations per frame (mean / max)').split('/')[0])
+lr=float(fig(ref,'largest lift of the pulled vertices (m)'))
+assert lr>0 and abs(lt-lr)<=1e-3*lr and abs(lj-lr)<=1e-3*lr, (lt,lj,lr)
+assert it<ij, (it,ij)
+assert fig(two,'preconditioner / builds').startswith('two-level') and fig(two,'CG\\'s guess')=='2 v - v_prev' and fig(capped,'CG\\'s guess')=='v', (two,capped)
+print(lt,lj,it,ij)"
+            $<TARGET_FILE:rd_corotational_fem> ${rd_simulate_out}/revised.mesh)
+  set_tests_properties(cli.rd_corotational_fem.preconditioners_agree PROPERTIES DEPENDS cli.rd_simulate.revised_sphere_and_meshio)
 endif()
