@@ -24,4 +24,12 @@ if(TARGET rd_corpus AND EXISTS ${RD_DATA_DIR}/meshes/femur.off)
     set_tests_properties(corpus.${name} PROPERTIES PASS_REGULAR_EXPRESSION "summary: [0-9]+ runs, 0 broke a promise"
                                                    TIMEOUT 900)
   endforeach()
+  # Two CAD copies whose flat faces, scaled by 1e-3, have pairs of nearly
+  # coplanar facets with the other diagonal in the mesh (session 14's flat
+  # quad fill, recover_edges.h): every facet kept, at g = 20.
+  add_test(NAME corpus.cad_flat_quads
+    COMMAND $<TARGET_FILE:rd_corpus> --quiet --granularity 20 --variants scale1e-3 --algorithms revised
+            ${RD_DATA_DIR}/meshes/boeing.off ${RD_DATA_DIR}/meshes/oblong.off)
+  set_tests_properties(corpus.cad_flat_quads PROPERTIES PASS_REGULAR_EXPRESSION "summary: 2 runs, 0 broke a promise"
+                                                        TIMEOUT 900)
 endif()

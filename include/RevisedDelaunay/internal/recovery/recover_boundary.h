@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
+#include <set>
 #ifdef RD_DEBUG_RECOVERY
 #include <cstdio>
 #endif
@@ -146,7 +147,7 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
       {
         if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
           ++report.edges_recovered_by_flips;
-        else if(edges.by_cavity(e[0], e[1]))
+        else if(edges.by_cavity(e[0], e[1], &surface[edge_facets.at(edge_key(e[0], e[1]))[0]]))
           ++report.edges_recovered_by_cavities;
       }
       missing = missing_facets_now();
@@ -202,6 +203,16 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
       edges.segment_cavity(e[0], e[1], cav);
       std::fprintf(stderr, "edge %u %u (surface %u %u) crossing %d cells %zu tries %d\n", e[0], e[1], kind[e[0]],
                    kind[e[1]], int(x.kind), cav.size(), attempts[edge_key(e[0], e[1])]);
+      for(Index c : cav) { const auto& t = ws.mesh().cells[c]; std::fprintf(stderr, "  cav cell %u: %u %u %u %u orient %d\n", c, t[0], t[1], t[2], t[3], int(ws.orient(t[0],t[1],t[2],t[3]))); }
+      std::fprintf(stderr, "  first crossing cell %u face %d u %u w %u\n", x.cell, x.face, x.u, x.w);
+      for(Index apex : {e[0], e[1]}) {
+        std::set<std::vector<Index>> faces;
+        std::vector<std::array<Index,3>> outer;
+        for(Index c : cav) for(int i = 0; i < 4; ++i) { Index nb = ws.mesh().neighbors[c][i]; if(nb != no_index && std::find(cav.begin(), cav.end(), nb) != cav.end()) continue;
+          const auto& t = ws.mesh().cells[c]; Index f0 = t[outward_facet[i][0]], f1 = t[outward_facet[i][1]], f2 = t[outward_facet[i][2]];
+          if(f0 == apex || f1 == apex || f2 == apex) continue;
+          std::fprintf(stderr, "   apex %u face %u %u %u (in from cell: orient(f1,f0,f2,apex)) = %d\n", apex, f0, f1, f2, int(ws.orient(f1, f0, f2, apex))); }
+      }
     }
     for(Index f : missing_facets_now())
       std::fprintf(stderr, "facet %u %u %u (surface %u %u %u) edges %d%d%d\n", surface[f][0], surface[f][1],

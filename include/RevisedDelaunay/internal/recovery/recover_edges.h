@@ -135,7 +135,7 @@ public:
    * from b), the cavity growing across the faces the apex does not see
    * until it is star-shaped from it. Growth stops at surface facets.
    */
-  bool by_cavity(Index a, Index b)
+  bool by_cavity(Index a, Index b, const Triple* facet = nullptr)
   {
     std::vector<Index> cavity;
     segment_cavity(a, b, cavity);
@@ -145,7 +145,116 @@ public:
       if(m_fill.cone_with_growth(cavity, apex))
         return true;
     const std::array<Index, 2> want{a, b};
-    return m_fill.local_delaunay(cavity, &want);
+    return m_fill.local_delaunay(cavity, &want) || (facet != nullptr && by_flat_quad(a, b, *facet, cavity));
+  }
+
+  /*!
+   * Two facets (a, b, c) and (b, a, d) that are nearly coplanar (a flat
+   * face of a CAD part, rotated: its points rounded off the plane) while
+   * the mesh has the other diagonal (c, d) of their quad, with faces
+   * (a, c, d) and (b, c, d). The segment (a, b) then passes a rounding
+   * error away from edge (c, d), on the side where the flat tet
+   * T = (a, b, c, d) is positive, and neither end sees the whole segment
+   * cavity. T is a valid cell there: it holds both facets. The cavity
+   * becomes T and a cone over the rest R (T's two other faces and the
+   * cavity's faces T does not take), from a vertex of R or a free point of
+   * R's kernel. replace() checks the result, so a wrong guess costs nothing.
+   * Only where T is outside the surface (beyond `facet`, one of the two,
+   * outward): the cut drops it. Inside, it would be a flat tet on two
+   * facets, which no later step can mend; the other fills go on there.
+   */
+  bool by_flat_quad(Index a, Index b, const Triple& facet, const std::vector<Index>& cavity)
+  {
+    const auto& m = m_ws.mesh();
+    std::vector<Region_face> outer;
+    m_fill.boundary(cavity, outer);
+    std::vector<std::uint64_t> tried;
+    for(Index c0 : cavity)
+      for(int i = 0; i < 4; ++i)
+        for(int j = i + 1; j < 4; ++j)
+        {
+          Index c = m.cells[c0][i], d = m.cells[c0][j];
+          if(c == a || c == b || d == a || d == b || !m_ws.has_face(a, c, d) || !m_ws.has_face(b, c, d))
+            continue;
+          const std::uint64_t key = edge_key(c, d);
+          if(std::find(tried.begin(), tried.end(), key) != tried.end())
+            continue;
+          tried.push_back(key);
+          const CGAL::Orientation o = m_ws.orient(a, b, c, d);
+          if(o == CGAL::ZERO)
+            continue; // exactly coplanar: the segment goes through (c, d), which the flips handle
+          if(o == CGAL::NEGATIVE)
+            std::swap(c, d);
+          const Cell t{a, b, c, d};
+          Index beyond = no_index; // T's vertex off `facet`
+          for(Index w : t)
+            if(w != facet[0] && w != facet[1] && w != facet[2])
+              beyond = w;
+          if(beyond == no_index || m_ws.orient(facet[0], facet[1], facet[2], beyond) != CGAL::POSITIVE)
+            continue;
+          // R's faces: the cavity's, less those T takes, plus T's others seen from R.
+          std::vector<Region_face> faces;
+          std::array<bool, 4> taken{false, false, false, false};
+          for(const Region_face& f : outer)
+          {
+            bool in_t = false;
+            for(int k = 0; k < 4 && !in_t; ++k)
+              if(sorted_triple(f.x, f.y, f.z) == sorted_triple(t[(k + 1) & 3], t[(k + 2) & 3], t[(k + 3) & 3]))
+                in_t = taken[std::size_t(k)] = true;
+            if(!in_t)
+              faces.push_back(f);
+          }
+          for(int k = 0; k < 4; ++k)
+            if(!taken[std::size_t(k)]) // outward from R is inward to T: T's outward face reversed
+              faces.push_back(Region_face{t[outward_facet[k][1]], t[outward_facet[k][0]], t[outward_facet[k][2]],
+                                          no_index, no_index});
+          if(fill_with(cavity, t, faces))
+            return true;
+        }
+    return false;
+  }
+
+  // `cavity` replaced by `t` and a cone over `faces` (outward), from one of
+  // their vertices that sees the others, else from a kernel point.
+  bool fill_with(const std::vector<Index>& cavity, const Cell& t, const std::vector<Region_face>& faces)
+  {
+    auto sees_all = [&](Index apex) {
+      for(const Region_face& f : faces)
+        if(f.x != apex && f.y != apex && f.z != apex && m_ws.orient(f.x, f.y, f.z, apex) != CGAL::NEGATIVE)
+          return false;
+      return true;
+    };
+    auto try_apex = [&](Index apex) {
+      std::vector<Cell> fresh = Cavity_fill<GT>::cone(faces, apex);
+      fresh.push_back(t);
+      if(!m_ws.replace(cavity, fresh))
+        return false;
+      ++m_ws.counts().cavities;
+      m_ws.counts().cavity_cells += cavity.size();
+      return true;
+    };
+    std::vector<Index> vertices;
+    for(const Region_face& f : faces)
+      for(Index v : {f.x, f.y, f.z})
+        if(std::find(vertices.begin(), vertices.end(), v) == vertices.end())
+          vertices.push_back(v);
+    for(Index v : vertices)
+      if(sees_all(v) && try_apex(v))
+        return true;
+    std::vector<std::array<Index, 3>> plain;
+    for(const Region_face& f : faces)
+      plain.push_back({f.x, f.y, f.z});
+    Point_3 k;
+    if(!kernel_point(m_ws.mesh().points, plain, k))
+      return false;
+    const Index s = m_ws.add_point(k);
+    if(sees_all(s) && try_apex(s))
+    {
+      ++m_ws.counts().steiner_points;
+      return true;
+    }
+    m_ws.remove_last_point();
+    return false;
   }
 
   /*!
