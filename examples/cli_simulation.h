@@ -95,6 +95,13 @@ inline void print_fitness_table(std::ostream& os, const RevisedDelaunay::Simulat
   os << "| pushes (not at rest) | " << f.pushes << " (" << f.pushes_not_at_rest << ") |\n";
   os << "| tets inverted by the push | " << f.inverted_tets.size() << " (by " << f.pushes_inverting
      << " pushes) |\n";
+  if(!f.inverting_vertices.empty())
+  {
+    os << "| pushed vertices that left them |";
+    for(std::size_t k = 0; k < f.inverting_vertices.size() && k < 10; ++k)
+      os << " " << f.inverting_vertices[k];
+    os << (f.inverting_vertices.size() > 10 ? " ..." : "") << " |\n";
+  }
   for(const auto& s : f.stage_times)
     os << "| time: " << s.first << " (s) | " << figure(s.second, 3) << " |\n";
 }
@@ -140,6 +147,7 @@ inline void print_fitness_json(std::ostream& os, const RevisedDelaunay::Simulati
   os << "  \"pushes_not_at_rest\": " << f.pushes_not_at_rest << ",\n";
   os << "  \"pushes_inverting\": " << f.pushes_inverting << ",\n";
   os << "  \"inverted_tets\": " << list(f.inverted_tets) << ",\n";
+  os << "  \"inverting_vertices\": " << list(f.inverting_vertices) << ",\n";
   os << "  \"stage_seconds\": {";
   for(std::size_t i = 0; i < f.stage_times.size(); ++i)
     os << (i ? ", " : "") << "\"" << f.stage_times[i].first << "\": " << json_number(f.stage_times[i].second);

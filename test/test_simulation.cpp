@@ -221,12 +221,29 @@ TEST(SimulationFitness, PushInvertsAPlantedSliverAndNoFairTet)
   EXPECT_EQ(bad.inverted_tets, std::vector<Index>{0});
   EXPECT_GE(bad.pushes_inverting, 1u);
   EXPECT_EQ(bad.pushes_not_at_rest, 0u);
+  // Which pushes did it: as many as counted, sorted, each a vertex of the mesh.
+  EXPECT_EQ(bad.inverting_vertices.size(), bad.pushes_inverting);
+  EXPECT_TRUE(std::is_sorted(bad.inverting_vertices.begin(), bad.inverting_vertices.end()));
+  for(Index v : bad.inverting_vertices)
+    EXPECT_LT(v, 4u);
+  // In the mesh's numbering, not the solver's (which skips unused points):
+  // the same sliver after an unused point names vertices of its tet.
+  Mesh shifted;
+  shifted.points = {Point(1, 1, 1)};
+  shifted.points.insert(shifted.points.end(), sliver.points.begin(), sliver.points.end());
+  shifted.cells = {{1, 2, 3, 4}};
+  shifted.update_adjacency();
+  const Simulation_fitness moved = compute_simulation_fitness_3(shifted);
+  ASSERT_EQ(moved.inverting_vertices.size(), bad.inverting_vertices.size());
+  for(std::size_t k = 0; k < moved.inverting_vertices.size(); ++k)
+    EXPECT_EQ(moved.inverting_vertices[k], bad.inverting_vertices[k] + 1);
 
   // Kuhn tets (min dihedral 45 degrees) all come back.
   const Simulation_fitness fair = compute_simulation_fitness_3(kuhn_block(4, 4, 4, 0.01));
   ASSERT_EQ(fair.status, Mesh_status::success) << fair.message;
   EXPECT_EQ(fair.pushes, 98u); // 5^3 - 3^3 boundary vertices
   EXPECT_TRUE(fair.inverted_tets.empty());
+  EXPECT_TRUE(fair.inverting_vertices.empty());
   EXPECT_EQ(fair.pushes_not_at_rest, 0u);
 }
 
@@ -256,6 +273,7 @@ TEST(SimulationFitness, SameFiguresOnOneThreadAndAll)
   EXPECT_EQ(one.pushes, all.pushes);
   EXPECT_EQ(one.pushes_inverting, all.pushes_inverting);
   EXPECT_EQ(one.inverted_tets, all.inverted_tets);
+  EXPECT_EQ(one.inverting_vertices, all.inverting_vertices);
 }
 #endif
 

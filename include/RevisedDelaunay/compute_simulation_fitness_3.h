@@ -160,6 +160,9 @@ struct Simulation_fitness
   std::size_t pushes_not_at_rest = 0;  ///< a phase hit max_steps
   std::size_t pushes_inverting = 0;    ///< pushes that left a tet inverted
   std::vector<Index> inverted_tets;    ///< every tet some push left inverted, sorted
+  /// The pushed vertices whose push left a tet inverted, sorted: where to
+  /// look (the push of one vertex may invert a neighbour's tets).
+  std::vector<Index> inverting_vertices;
 
   std::vector<std::pair<std::string, double>> stage_times;
 };
@@ -569,6 +572,8 @@ Simulation_fitness compute_simulation_fitness_3(const Tetrahedral_mesh_3<GT>& me
           ++r.pushes;
           r.pushes_not_at_rest += !o.converged;
           r.pushes_inverting += !o.inverted.empty();
+          if(!o.inverted.empty())
+            r.inverting_vertices.push_back(vertex_of[o.vertex]); // the mesh's numbering, not the solver's
           inverted.insert(inverted.end(), o.inverted.begin(), o.inverted.end());
         }
         visitor.on_progress("mass-spring push", first + count, drawn.size());
@@ -577,6 +582,7 @@ Simulation_fitness compute_simulation_fitness_3(const Tetrahedral_mesh_3<GT>& me
     std::sort(inverted.begin(), inverted.end());
     inverted.erase(std::unique(inverted.begin(), inverted.end()), inverted.end());
     r.inverted_tets = std::move(inverted);
+    std::sort(r.inverting_vertices.begin(), r.inverting_vertices.end());
     if(!pushed || r.pushes < drawn.size())
     {
       r.status = Mesh_status::cancelled;
