@@ -345,11 +345,32 @@ public:
     return true;
   }
 
+  /// Replaces `region` by `extra` and the cone from `apex` over the outward
+  /// `faces` (the region's boundary, less what `extra` covers).
+  bool replace_by_cone(const std::vector<Index>& region, const std::vector<Region_face>& faces, Index apex,
+                       const std::vector<Cell>& extra = {})
+  {
+    std::vector<Cell> fresh = cone(faces, apex);
+    fresh.insert(fresh.end(), extra.begin(), extra.end());
+    if(!m_ws.replace(region, fresh))
+      return false;
+    ++m_ws.counts().cavities;
+    m_ws.counts().cavity_cells += region.size();
+    return true;
+  }
+
   /// Replaces `region` by the cone from a new free point of its kernel.
   bool cone_from_kernel_point(const std::vector<Index>& region)
   {
     std::vector<Region_face> faces;
     boundary(region, faces);
+    return cone_from_kernel_point(region, faces);
+  }
+
+  /// The same over the outward `faces`, with the cells `extra` kept.
+  bool cone_from_kernel_point(const std::vector<Index>& region, const std::vector<Region_face>& faces,
+                              const std::vector<Cell>& extra = {})
+  {
     std::vector<std::array<Index, 3>> tri;
     for(const Region_face& f : faces)
       tri.push_back({f.x, f.y, f.z});
@@ -357,14 +378,12 @@ public:
     if(!kernel_point(m_ws.mesh().points, tri, p))
       return false;
     const Index s = m_ws.add_point(p);
-    if(!m_ws.replace(region, cone(faces, s)))
+    if(!replace_by_cone(region, faces, s, extra))
     {
       m_ws.remove_last_point();
       return false;
     }
     ++m_ws.counts().steiner_points;
-    ++m_ws.counts().cavities;
-    m_ws.counts().cavity_cells += region.size();
     return true;
   }
 

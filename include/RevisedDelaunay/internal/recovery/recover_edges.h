@@ -218,19 +218,11 @@ public:
   // their vertices that sees the others, else from a kernel point.
   bool fill_with(const std::vector<Index>& cavity, const Cell& t, const std::vector<Region_face>& faces)
   {
+    // A cheap look before replace(), which builds its maps for each apex.
     auto sees_all = [&](Index apex) {
       for(const Region_face& f : faces)
         if(f.x != apex && f.y != apex && f.z != apex && m_ws.orient(f.x, f.y, f.z, apex) != CGAL::NEGATIVE)
           return false;
-      return true;
-    };
-    auto try_apex = [&](Index apex) {
-      std::vector<Cell> fresh = Cavity_fill<GT>::cone(faces, apex);
-      fresh.push_back(t);
-      if(!m_ws.replace(cavity, fresh))
-        return false;
-      ++m_ws.counts().cavities;
-      m_ws.counts().cavity_cells += cavity.size();
       return true;
     };
     std::vector<Index> vertices;
@@ -239,22 +231,9 @@ public:
         if(std::find(vertices.begin(), vertices.end(), v) == vertices.end())
           vertices.push_back(v);
     for(Index v : vertices)
-      if(sees_all(v) && try_apex(v))
+      if(sees_all(v) && m_fill.replace_by_cone(cavity, faces, v, {t}))
         return true;
-    std::vector<std::array<Index, 3>> plain;
-    for(const Region_face& f : faces)
-      plain.push_back({f.x, f.y, f.z});
-    Point_3 k;
-    if(!kernel_point(m_ws.mesh().points, plain, k))
-      return false;
-    const Index s = m_ws.add_point(k);
-    if(sees_all(s) && try_apex(s))
-    {
-      ++m_ws.counts().steiner_points;
-      return true;
-    }
-    m_ws.remove_last_point();
-    return false;
+    return m_fill.cone_from_kernel_point(cavity, faces, {t});
   }
 
   /*!
