@@ -67,6 +67,8 @@ const char* usage =
     "  --location L           walk | grid (default: walk)\n"
     "  --visibility V         auto | on | off: the visibility check of the Delaunay core (default: auto)\n"
     "  --slivers S            on | off: sliver elimination (default: on)\n"
+    "  --push-check S         on | off: the sliver step's last step, a new star for each boundary vertex that\n"
+    "                         a mass-spring push leaves folded (default: on)\n"
     "  --recovery R           on | off: boundary recovery (default: on); off leaves the paper's\n"
     "                         centroid cut alone, which does not keep every facet\n"
     "traditional Delaunay:\n"
@@ -188,6 +190,13 @@ Options parse(int argc, char** argv)
       if(v != "on" && v != "off")
         throw rd_cli::Usage_error("unknown slivers '" + v + "' (expected on or off)");
       o.revised.eliminate_slivers = (v == "on");
+    }
+    else if(a == "--push-check")
+    {
+      const std::string v = value();
+      if(v != "on" && v != "off")
+        throw rd_cli::Usage_error("unknown push-check '" + v + "' (expected on or off)");
+      o.revised.secure_boundary_pushes = (v == "on");
     }
     else if(a == "--recovery")
     {

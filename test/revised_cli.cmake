@@ -18,6 +18,9 @@ add_test(NAME cli.rd_mesh.revised.options
           --jitter 1e-4 --predicates inexact --location grid --visibility on --slivers off --quiet)
 add_test(NAME cli.rd_mesh.traditional
   COMMAND $<TARGET_FILE:rd_mesh> ${RD_DATA_DIR}/meshes/sphere.off --algorithm traditional --quiet)
+add_test(NAME cli.rd_mesh.revised.bad_push_check
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${RD_DATA_DIR}/meshes/sphere.off|--push-check|maybe"
+          -DMESSAGE=unknown\ push-check\ 'maybe' -DEXIT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 add_test(NAME cli.rd_mesh.revised.bad_lattice
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${RD_DATA_DIR}/meshes/sphere.off|--algorithm|revised|--lattice|hex"
           -DMESSAGE=unknown\ lattice -DEXIT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)

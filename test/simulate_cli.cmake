@@ -12,6 +12,25 @@ add_test(NAME cli.rd_simulate.revised_sphere_and_meshio
 set_tests_properties(cli.rd_simulate.revised_sphere_and_meshio PROPERTIES TIMEOUT 300
   PASS_REGULAR_EXPRESSION "meshio encodings agree")
 
+# #16's bar for the push: the revised femur and elephant at g = 20 (rd_mesh's
+# defaults) leave no tet inverted by the 1,000 pushes; femur's does with
+# the sliver step's push check off (so the check can fail, and the step is
+# what brings those pushes back).
+add_test(NAME cli.rd_simulate.revised_pushes_come_back
+  COMMAND /usr/bin/python3 -c "import json,subprocess,sys
+mesh,sim,data,out=sys.argv[1:5]
+def pushes(name,*a):
+    m=out+'/'+name+'.mesh'; p=subprocess.run([mesh,data+'/'+name.split('_')[0]+'.off','--algorithm','revised','--granularity','20','--report','none','--quiet','--output',m,*a],capture_output=True,text=True); assert p.returncode==0, p.stderr
+    p=subprocess.run([sim,m,'--no-condition','--report','json','--quiet'],capture_output=True,text=True); assert p.returncode==0, p.stderr
+    f=json.loads(p.stdout); assert f['pushes']==1000, f['pushes']; return f['inverted_tets']
+assert pushes('femur')==[], 'femur'
+assert pushes('elephant')==[], 'elephant'
+off=pushes('femur_off','--push-check','off'); assert len(off)>0, off
+print('pushes come back; with the check off femur inverts', len(off))"
+          $<TARGET_FILE:rd_mesh> $<TARGET_FILE:rd_simulate> ${RD_DATA_DIR}/meshes ${rd_simulate_out})
+set_tests_properties(cli.rd_simulate.revised_pushes_come_back PROPERTIES TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "pushes come back")
+
 # Bad input: exit 2 and a message that says what is wrong.
 add_test(NAME cli.rd_simulate.missing_file
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_simulate>|${rd_simulate_out}/absent.vtu"

@@ -6,6 +6,7 @@
 #include <RevisedDelaunay/compute_quality_3.h>
 #include <RevisedDelaunay/delaunay_3.h>
 #include <RevisedDelaunay/eliminate_slivers_3.h>
+#include <RevisedDelaunay/internal/simulation/mass_spring_push.h>
 #include <RevisedDelaunay/internal/quality/validation.h>
 #include <RevisedDelaunay/read_surface.h>
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
@@ -178,7 +179,7 @@ Sliver_options operations_off()
 {
   Sliver_options o;
   o.smoothing = o.perturbation = o.gradient_moves = o.steiner_points = o.collapses = false;
-  o.flips = o.anchor_boundary_vertices = o.thicken_boundary_ears = false;
+  o.flips = o.anchor_boundary_vertices = o.thicken_boundary_ears = o.secure_boundary_pushes = false;
   return o;
 }
 
@@ -557,6 +558,83 @@ TEST(SliverAnchoring, BoundaryVerticesGetAnInteriorNeighbour)
   const auto off = check_elimination(same, o);
   EXPECT_EQ(off.anchored_vertices, 0u);
   EXPECT_FALSE(neighbours_inside(same, 5));
+}
+
+/// The boundary vertices whose mass-spring push (the fitness check's, two
+/// rings free, with its own graph of the whole mesh) leaves a tet inverted.
+std::vector<Index> inverting_pushes(const Mesh& m)
+{
+  namespace sim = internal::simulation;
+  std::vector<Eigen::Vector3d> x;
+  for(const auto& p : m.points)
+    x.emplace_back(p.x(), p.y(), p.z());
+  std::vector<double> mass(x.size(), 0);
+  for(const auto& t : m.cells)
+  {
+    const double volume = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).dot(x[t[3]] - x[t[0]]) / 6;
+    for(Index u : t)
+      mass[u] += volume / 4;
+  }
+  std::vector<Eigen::Vector3d> normal(x.size(), Eigen::Vector3d::Zero());
+  for(const auto& f : m.boundary)
+  {
+    const auto& v = f.vertices;
+    const Eigen::Vector3d w = (x[v[1]] - x[v[0]]).cross(x[v[2]] - x[v[0]]);
+    for(Index u : v)
+      normal[u] += w;
+  }
+  const auto graph = sim::make_spring_graph(x, m.cells);
+  std::vector<Index> failing;
+  for(Index v = 0; v < x.size(); ++v)
+    if(normal[v].norm() > 0 &&
+       !sim::push_vertex(v, -normal[v].normalized(), x, mass, graph, m.cells, sim::Push_parameters{}).inverted.empty())
+      failing.push_back(v);
+  return failing;
+}
+
+TEST(SliverPushes, APushThatStaysInIsBroughtBack)
+{
+  // A Kuhn block (every push comes back) with an ear planted on its top: a
+  // tet over a boundary facet, its apex e a tenth of the cube's side above
+  // the facet's centroid. Pushed in by half its shortest edge, e goes
+  // through the facet, and its three springs hold it folded; the step gives
+  // e (and the others that fold the ear) a new star, and the fitness
+  // check's own push, on the whole mesh, then finds no fold.
+  Mesh block = rd_test::kuhn_block(4, 4, 4, 1.0);
+  std::vector<Point> pts = block.points;
+  std::vector<Mesh::Cell> cells = block.cells;
+  const auto top = std::find_if(block.boundary.begin(), block.boundary.end(), [&](const Boundary_facet& f) {
+    for(Index v : f.vertices)
+      if(pts[v].z() != 4 || pts[v].x() == 0 || pts[v].y() == 0)
+        return false; // on the top, off the sides: the tet below has an interior vertex
+    return true;
+  });
+  ASSERT_NE(top, block.boundary.end());
+  const auto& f = top->vertices;
+  const Index e = Index(pts.size());
+  pts.emplace_back((pts[f[0]].x() + pts[f[1]].x() + pts[f[2]].x()) / 3,
+                   (pts[f[0]].y() + pts[f[1]].y() + pts[f[2]].y()) / 3, 4.1);
+  cells.push_back({f[0], f[1], f[2], e});
+  Mesh m = make_mesh(pts, cells);
+  // e's push, and those of facet vertices that fold the ear.
+  const std::vector<Index> failing = inverting_pushes(m);
+  ASSERT_EQ(std::count(failing.begin(), failing.end(), e), 1);
+  const double altitude_before = min_altitude(m);
+  Sliver_options o = operations_off();
+  o.secure_boundary_pushes = true; // that step alone
+  const auto r = check_elimination(m, o);
+  EXPECT_GE(r.secured_pushes, 1u);
+  EXPECT_EQ(r.unsecured_pushes, 0u);
+  EXPECT_TRUE(inverting_pushes(m).empty()); // the fitness check's push, two rings free
+  EXPECT_GE(min_altitude(m), altitude_before);
+
+  // Off, nothing changes, and the push still stays in.
+  Mesh same = make_mesh(pts, cells);
+  o.secure_boundary_pushes = false;
+  const auto off = check_elimination(same, o);
+  EXPECT_EQ(off.secured_pushes, 0u);
+  EXPECT_EQ(same.cells.size(), cells.size());
+  EXPECT_EQ(inverting_pushes(same), failing);
 }
 
 TEST(SliverEars, ThinEarsAreReFilledThicker)

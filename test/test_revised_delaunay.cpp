@@ -12,6 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -290,6 +294,32 @@ TEST(RevisedDelaunay, DeterministicAndReportsInNotices)
     found = found || n.rfind("boundary:", 0) == 0;
   EXPECT_TRUE(found);
 }
+
+#ifdef CGAL_LINKED_WITH_TBB
+TEST(RevisedDelaunay, SameMeshOnOneThreadAndAll)
+{
+  // Femur at g = 20: the sliver step screens its boundary vertices' pushes
+  // on all cores, and 9 of them get a new star.
+  const Surface_mesh_3& s = surface("femur");
+  Revised_delaunay_options o;
+  o.granularity = 20;
+  Revised_delaunay_report all_rep, one_rep;
+  const auto all = revised_delaunay_mesh_3(s, o, &all_rep);
+  Mesh_result_3<> one;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = revised_delaunay_mesh_3(s, o, &one_rep);
+  }
+  ASSERT_EQ(all.status, Mesh_status::success);
+  EXPECT_GT(all_rep.secured_pushes, 0u);
+  EXPECT_EQ(all_rep.unsecured_pushes, 0u);
+  EXPECT_EQ(one_rep.secured_pushes, all_rep.secured_pushes);
+  EXPECT_EQ(all.mesh.cells, one.mesh.cells);
+  ASSERT_EQ(all.mesh.points.size(), one.mesh.points.size());
+  for(std::size_t i = 0; i < all.mesh.points.size(); ++i)
+    EXPECT_EQ(all.mesh.points[i], one.mesh.points[i]);
+}
+#endif
 
 template <class Policies>
 void expect_valid_with(const Surface_mesh_3& s, bool jitter, const char* name)

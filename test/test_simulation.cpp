@@ -7,6 +7,8 @@
 #include <RevisedDelaunay/read_mesh.h>
 #include <RevisedDelaunay/write_mesh.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -24,6 +26,7 @@ using namespace RevisedDelaunay;
 namespace sim = RevisedDelaunay::internal::simulation;
 using Mesh = Tetrahedral_mesh_3<>;
 using Point = Mesh::Point_3;
+using rd_test::kuhn_block;
 
 namespace {
 
@@ -40,38 +43,6 @@ Mesh regular_tet(double a)
   m.points = {Point(0, 0, 0), Point(a, 0, 0), Point(a / 2, a * std::sqrt(3.0) / 2, 0),
               Point(a / 2, a * std::sqrt(3.0) / 6, a * std::sqrt(2.0 / 3.0))};
   m.cells = {{0, 1, 2, 3}};
-  m.update_adjacency();
-  return m;
-}
-
-// nx x ny x nz cubes of side h, each split into the 6 Kuhn tets along its
-// main diagonal (conforming between neighbours), positively oriented.
-Mesh kuhn_block(int nx, int ny, int nz, double h)
-{
-  Mesh m;
-  auto id = [&](int i, int j, int k) { return Index((k * (ny + 1) + j) * (nx + 1) + i); };
-  for(int k = 0; k <= nz; ++k)
-    for(int j = 0; j <= ny; ++j)
-      for(int i = 0; i <= nx; ++i)
-        m.points.emplace_back(i * h, j * h, k * h);
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for(int k = 0; k < nz; ++k)
-    for(int j = 0; j < ny; ++j)
-      for(int i = 0; i < nx; ++i)
-        for(const auto& p : perms)
-        {
-          int c[3] = {i, j, k};
-          std::array<Index, 4> t;
-          t[0] = id(c[0], c[1], c[2]);
-          for(int s = 0; s < 3; ++s)
-          {
-            ++c[p[s]];
-            t[s + 1] = id(c[0], c[1], c[2]);
-          }
-          if(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) == CGAL::NEGATIVE)
-            std::swap(t[2], t[3]);
-          m.cells.push_back(t);
-        }
   m.update_adjacency();
   return m;
 }

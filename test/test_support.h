@@ -2,7 +2,12 @@
 #ifndef REVISED_DELAUNAY_TEST_SUPPORT_H
 #define REVISED_DELAUNAY_TEST_SUPPORT_H
 
+#include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/read_surface.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <array>
 
 #include <map>
 #include <string>
@@ -17,6 +22,39 @@ inline const RevisedDelaunay::Surface_mesh_3& sample_surface(const std::string& 
   if(it == cache.end())
     it = cache.emplace(file, RevisedDelaunay::read_surface(std::string(RD_DATA_DIR) + "/meshes/" + file)).first;
   return it->second;
+}
+
+// nx x ny x nz cubes of side h, each split into the 6 Kuhn tets along its
+// main diagonal (conforming between neighbours), positively oriented.
+inline RevisedDelaunay::Tetrahedral_mesh_3<CGAL::Epick> kuhn_block(int nx, int ny, int nz, double h)
+{
+  using RevisedDelaunay::Index;
+  RevisedDelaunay::Tetrahedral_mesh_3<CGAL::Epick> m;
+  auto id = [&](int i, int j, int k) { return Index((k * (ny + 1) + j) * (nx + 1) + i); };
+  for(int k = 0; k <= nz; ++k)
+    for(int j = 0; j <= ny; ++j)
+      for(int i = 0; i <= nx; ++i)
+        m.points.emplace_back(i * h, j * h, k * h);
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for(int k = 0; k < nz; ++k)
+    for(int j = 0; j < ny; ++j)
+      for(int i = 0; i < nx; ++i)
+        for(const auto& p : perms)
+        {
+          int c[3] = {i, j, k};
+          std::array<Index, 4> t;
+          t[0] = id(c[0], c[1], c[2]);
+          for(int s = 0; s < 3; ++s)
+          {
+            ++c[p[s]];
+            t[s + 1] = id(c[0], c[1], c[2]);
+          }
+          if(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) == CGAL::NEGATIVE)
+            std::swap(t[2], t[3]);
+          m.cells.push_back(t);
+        }
+  m.update_adjacency();
+  return m;
 }
 
 } // namespace rd_test

@@ -81,11 +81,11 @@ struct Mass_spring_options
   bool run = true;
   std::size_t pushes = 1000;
   std::uint32_t seed = 0;
-  double depth_fraction = 0.5;
-  int rings = 2;
-  double damping = 0.1;
-  std::size_t max_steps = 20000;
-  double rest_tolerance = 1e-6;
+  double depth_fraction = internal::simulation::Push_parameters{}.depth_fraction;
+  int rings = internal::simulation::Push_parameters{}.rings;
+  double damping = internal::simulation::Push_parameters{}.damping;
+  std::size_t max_steps = internal::simulation::Push_parameters{}.max_steps;
+  double rest_tolerance = internal::simulation::Push_parameters{}.rest_tolerance;
 };
 
 /// Options of `compute_simulation_fitness_3()`.

@@ -8,8 +8,14 @@
 #include <RevisedDelaunay/Mesher_visitor.h>
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/internal/slivers/flips_3.h>
+#include <RevisedDelaunay/internal/slivers/push_test.h>
 #include <RevisedDelaunay/internal/quality/quality_measures.h>
 #include <RevisedDelaunay/internal/slivers/vertex_smoothing.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -82,6 +88,18 @@ struct Sliver_options
   /// time step scales with the smallest altitude, and ears set it: on
   /// elephant, two of them held the whole top mode (compute_simulation_fitness_3.h).
   bool thicken_boundary_ears = true;
+  /// A boundary vertex that the mass-spring push of the fitness check
+  /// (paper Fig. 11, compute_simulation_fitness_3.h; here with one ring of
+  /// vertices free, internal/slivers/push_test.h) leaves folded gets a new
+  /// star that brings it back: a 2-3 flip across an inner face of its star,
+  /// or an interior point below it (1.5 to 3 push depths along its inward
+  /// normal) with its cavity, or, failing those, a flip or a point around
+  /// the tets its push inverts; the one with the best worst angle that
+  /// passes the push, making no tet under min(the cells replaced, 10° or
+  /// the mesh's min dihedral if higher) and none thinner than the mesh's
+  /// thinnest. Only a vertex whose pushed point leaves its star (the
+  /// neighbours held) is pushed. The last step, after the ears.
+  bool secure_boundary_pushes = true;
   unsigned seed = 0;
 };
 
@@ -104,6 +122,8 @@ struct Sliver_elimination_report
   std::size_t unanchored_vertices = 0; ///< boundary vertices left with boundary neighbours only
   std::size_t thickened_ears = 0;      ///< thin ears re-filled (Sliver_options::thicken_boundary_ears)
   std::size_t thin_ears_left = 0;      ///< thin ears in the mesh at the end (none of the re-fills reached them, or made them)
+  std::size_t secured_pushes = 0;  ///< new stars given to boundary vertices whose push left a tet inverted (Sliver_options::secure_boundary_pushes; one per vertex and round)
+  std::size_t unsecured_pushes = 0; ///< boundary vertices whose push (one ring free) still leaves a tet inverted at the end
   double seconds = 0;
   Mesh_status status = Mesh_status::success;
 };
@@ -171,6 +191,8 @@ public:
       anchor_boundary_vertices(ws, r);
     if(m_options.thicken_boundary_ears && !cancelled)
       thicken_ears(ws, r);
+    if(m_options.secure_boundary_pushes && !cancelled)
+      secure_pushes(ws, r, cancelled);
     ws.finish();
     summarize(r.min_dihedral_after, r.below_5_after, r.below_10_after, r.marked_after);
     r.status = cancelled ? Mesh_status::cancelled : Mesh_status::success;
@@ -346,6 +368,42 @@ private:
     return h;
   }
 
+  // The vertex of the cell across face i of cell k that k lacks (no_index
+  // if the face is on the boundary).
+  static Index apex_across(const Sliver_workspace_3<GT>& ws, Index k, int i)
+  {
+    const Index n = ws.mesh().neighbors[k][i];
+    Index d = no_index;
+    if(n != no_index)
+      for(Index w : ws.mesh().cells[n])
+        if(ws.index_in(k, w) < 0)
+          d = w;
+    return d;
+  }
+
+  // The 2-3 flip of cell k across its face i, whose far apex is d: d takes
+  // the place of each other vertex of k in turn. False if a new tet is not
+  // positive (exact); else the three tets, their worst min dihedral (in
+  // `worst`) and their smallest altitude (in `altitude`).
+  static bool flip_23_cells(const Sliver_workspace_3<GT>& ws, Index k, int i, Index d,
+                            std::array<std::array<Index, 4>, 3>& fresh, double& worst, double& altitude)
+  {
+    const auto& P = ws.mesh().points;
+    for(int j = 0, m = 0; j < 4; ++j)
+    {
+      if(j == i)
+        continue;
+      std::array<Index, 4> t = ws.mesh().cells[k];
+      t[j] = d;
+      if(!ws.positive(P[t[0]], P[t[1]], P[t[2]], P[t[3]]))
+        return false;
+      worst = std::min(worst, tet_min_dihedral(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
+      altitude = std::min(altitude, min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
+      fresh[std::size_t(m++)] = t;
+    }
+    return true;
+  }
+
   // See Sliver_options::anchor_boundary_vertices. In vertex order; the
   // best admissible 2-3 flip of each unanchored vertex's star.
   void anchor_boundary_vertices(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r)
@@ -376,29 +434,11 @@ private:
         const Index n = mesh.neighbors[k][i];
         if(n == no_index)
           continue; // the face opposite v is on the boundary
-        Index d = no_index;
-        for(Index w : mesh.cells[n])
-          if(ws.index_in(k, w) < 0)
-            d = w;
+        const Index d = apex_across(ws, k, i);
         if(d == no_index || ws.on_boundary(d))
           continue;
         double worst = 10, altitude = std::numeric_limits<double>::infinity();
-        bool ok = true;
-        for(int j = 0, m = 0; j < 4 && ok; ++j)
-        {
-          if(j == i)
-            continue;
-          Cell t = mesh.cells[k];
-          t[j] = d; // the face vertex j swapped for d: one of the three new tets
-          const auto& P = mesh.points;
-          ok = ws.positive(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
-          if(ok)
-          {
-            worst = std::min(worst, tet_min_dihedral(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
-            altitude = std::min(altitude, min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
-          }
-          fresh[std::size_t(m++)] = t;
-        }
+        const bool ok = flip_23_cells(ws, k, i, d, fresh, worst, altitude);
         const double old_worst = std::min(ws.min_dihedral(k), ws.min_dihedral(n));
         const Index pair[2] = {k, n};
         if(ok && worst >= std::min(old_worst, m_min_dihedral) && altitude >= cells_min_altitude(pair, 2) &&
@@ -550,7 +590,6 @@ private:
   {
     using Cell = std::array<Index, 4>;
     const auto& mesh = ws.mesh();
-    const auto& P = mesh.points;
     double best_altitude = 0; // each candidate must also beat the cells it replaces
     enum { keep, flip, insert } choice = keep;
     // 2-3 flips: the ear's apex opposite an inner face joins that neighbour's apex.
@@ -561,26 +600,9 @@ private:
       const Index n = mesh.neighbors[c][i];
       if(n == no_index)
         continue;
-      Index d = no_index;
-      for(Index w : mesh.cells[n])
-        if(ws.index_in(c, w) < 0)
-          d = w;
-      bool ok = d != no_index;
+      const Index d = apex_across(ws, c, i);
       double worst = 10, altitude = std::numeric_limits<double>::infinity();
-      for(int j = 0, m = 0; j < 4 && ok; ++j)
-      {
-        if(j == i)
-          continue;
-        Cell t = mesh.cells[c];
-        t[j] = d;
-        ok = ws.positive(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
-        if(ok)
-        {
-          worst = std::min(worst, tet_min_dihedral(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
-          altitude = std::min(altitude, min_altitude(P[t[0]], P[t[1]], P[t[2]], P[t[3]]));
-        }
-        fresh[std::size_t(m++)] = t;
-      }
+      const bool ok = d != no_index && flip_23_cells(ws, c, i, d, fresh, worst, altitude);
       // the guards over the two cells the flip replaces
       const Index pair[2] = {c, n};
       if(ok && worst >= std::min({ws.min_dihedral(c), ws.min_dihedral(n), m_min_dihedral}) &&
@@ -607,6 +629,400 @@ private:
       return true;
     }
     insert_point(ws, best_point, best_cavity);
+    ++r.steiner_points;
+    return true;
+  }
+
+  static Eigen::Vector3d to_eigen(const typename GT::Point_3& p)
+  {
+    const qm::Vec3 q = qm::to_vec3(p);
+    return Eigen::Vector3d(q[0], q[1], q[2]);
+  }
+
+  // Scratch of one push test (one per thread when they run in parallel).
+  struct Push_scratch
+  {
+    std::vector<Index> star, vertices, slots, kept;
+    std::vector<std::array<Index, 4>> cells;
+  };
+
+  // The star of v, as vertex_star() finds it but without the workspace's
+  // visit marks, so that threads can share the workspace. Boundary stars
+  // of a finished mesh are small: the linear search costs less than marks.
+  static void star_of(const Sliver_workspace_3<GT>& ws, Index v, std::vector<Index>& star)
+  {
+    const auto& mesh = ws.mesh();
+    star.clear();
+    if(ws.vertex_cell(v) == no_index)
+      return;
+    star.push_back(ws.vertex_cell(v));
+    for(std::size_t k = 0; k < star.size(); ++k)
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index n = mesh.neighbors[star[k]][i];
+        if(mesh.cells[star[k]][i] != v && n != no_index && std::find(star.begin(), star.end(), n) == star.end())
+          star.push_back(n);
+      }
+  }
+
+  // Where the fitness check pushes boundary vertex v (its star in `star`):
+  // inward along the area-weighted normal of its boundary faces, by
+  // depth_fraction of its shortest edge. False if v has no boundary face.
+  static bool push_of(const Sliver_workspace_3<GT>& ws, Index v, const std::vector<Index>& star,
+                      Eigen::Vector3d& inward, double& depth)
+  {
+    const auto& mesh = ws.mesh();
+    const Eigen::Vector3d x = to_eigen(mesh.points[v]);
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    double shortest = std::numeric_limits<double>::infinity();
+    for(Index k : star)
+    {
+      const auto& t = mesh.cells[k];
+      for(int i = 0; i < 4; ++i)
+      {
+        if(t[i] != v)
+          shortest = std::min(shortest, (to_eigen(mesh.points[t[i]]) - x).norm());
+        if(t[i] == v || mesh.neighbors[k][i] != no_index)
+          continue;
+        const Eigen::Vector3d a = to_eigen(mesh.points[t[outward_facet[i][0]]]);
+        normal += (to_eigen(mesh.points[t[outward_facet[i][1]]]) - a)
+                      .cross(to_eigen(mesh.points[t[outward_facet[i][2]]]) - a);
+      }
+    }
+    const double length = normal.norm();
+    if(!(length > 0) || !(shortest < std::numeric_limits<double>::infinity()))
+      return false;
+    inward = -normal / length;
+    depth = simulation::Push_parameters{}.depth_fraction * shortest;
+    return true;
+  }
+
+  // The pushed point inside v's star, every star cell positive with it in
+  // v's place (doubles: a filter, not a proof). A push that stays in the
+  // star with the neighbours held comes back when released; one that
+  // leaves it is worth the push test (femur: about 1 in 11 boundary vertices).
+  static bool push_stays_in_star(const Sliver_workspace_3<GT>& ws, Index v, const std::vector<Index>& star,
+                                 const Eigen::Vector3d& pushed)
+  {
+    const auto& mesh = ws.mesh();
+    for(Index k : star)
+    {
+      Eigen::Vector3d q[4];
+      for(int i = 0; i < 4; ++i)
+        q[i] = mesh.cells[k][i] == v ? pushed : to_eigen(mesh.points[mesh.cells[k][i]]);
+      if(!((q[1] - q[0]).cross(q[2] - q[0]).dot(q[3] - q[0]) > 0))
+        return false;
+    }
+    return true;
+  }
+
+  // The push test of v on the mesh with `old_cells` replaced by
+  // `new_cells`, which may use one vertex past the last, at `extra`; the
+  // slots of the tets it leaves inverted go to `inverted` if given.
+  static bool push_inverts(const Sliver_workspace_3<GT>& ws, Index v, const Eigen::Vector3d& inward,
+                           const Index* old_cells, int n_old, const std::array<Index, 4>* new_cells, int n_new,
+                           const typename GT::Point_3* extra, Push_scratch& s, std::vector<Index>* inverted = nullptr)
+  {
+    const auto& mesh = ws.mesh();
+    // The stars of v, of its neighbours and of the replaced cells' vertices
+    // hold every star the test needs, after the change too.
+    s.vertices.clear();
+    star_of(ws, v, s.star);
+    for(Index k : s.star)
+      s.vertices.insert(s.vertices.end(), mesh.cells[k].begin(), mesh.cells[k].end());
+    for(int k = 0; k < n_old; ++k)
+      s.vertices.insert(s.vertices.end(), mesh.cells[old_cells[k]].begin(), mesh.cells[old_cells[k]].end());
+    std::sort(s.vertices.begin(), s.vertices.end());
+    s.vertices.erase(std::unique(s.vertices.begin(), s.vertices.end()), s.vertices.end());
+    s.slots.clear();
+    for(Index u : s.vertices)
+    {
+      star_of(ws, u, s.star);
+      s.slots.insert(s.slots.end(), s.star.begin(), s.star.end());
+    }
+    std::sort(s.slots.begin(), s.slots.end());
+    s.slots.erase(std::unique(s.slots.begin(), s.slots.end()), s.slots.end());
+    s.cells.clear();
+    s.kept.clear();
+    for(Index k : s.slots)
+      if(std::find(old_cells, old_cells + n_old, k) == old_cells + n_old)
+      {
+        s.cells.push_back(mesh.cells[k]);
+        s.kept.push_back(k);
+      }
+    s.cells.insert(s.cells.end(), new_cells, new_cells + n_new);
+    const Index past = Index(mesh.points.size());
+    const bool fails = push_leaves_inverted(
+        v, inward, s.cells, [&](Index u) -> const typename GT::Point_3& { return u == past ? *extra : mesh.points[u]; },
+        inverted);
+    if(inverted != nullptr) // from places in s.cells to slots (the new cells have none)
+    {
+      std::size_t w = 0;
+      for(Index k : *inverted)
+        if(k < s.kept.size())
+          (*inverted)[w++] = s.kept[k];
+      inverted->resize(w);
+    }
+    return fails;
+  }
+  bool push_inverts(const Sliver_workspace_3<GT>& ws, Index v, const Eigen::Vector3d& inward,
+                    const Index* old_cells, int n_old, const std::array<Index, 4>* new_cells, int n_new,
+                    const typename GT::Point_3* extra, std::vector<Index>* inverted = nullptr)
+  {
+    return push_inverts(ws, v, inward, old_cells, n_old, new_cells, n_new, extra, m_push_scratch, inverted);
+  }
+
+  // Does boundary vertex v need a new star: its push leaves the star with
+  // the neighbours held, and the push test leaves a tet inverted?
+  static bool push_fails(const Sliver_workspace_3<GT>& ws, Index v, Eigen::Vector3d& inward, double& depth,
+                         Push_scratch& s)
+  {
+    std::vector<Index> star;
+    star_of(ws, v, star);
+    if(star.empty() || !push_of(ws, v, star, inward, depth))
+      return false;
+    if(push_stays_in_star(ws, v, star, to_eigen(ws.mesh().points[v]) + depth * inward))
+      return false;
+    return push_inverts(ws, v, inward, nullptr, 0, nullptr, 0, nullptr, s);
+  }
+
+  // push_fails() of each of `vertices`, on all cores when TBB is there
+  // (each test reads the mesh only: the same answers on any thread count).
+  static std::vector<char> pushes_failing(const Sliver_workspace_3<GT>& ws, const std::vector<Index>& vertices)
+  {
+    std::vector<char> fails(vertices.size(), 0);
+    auto test = [&](std::size_t begin, std::size_t end) {
+      Push_scratch s;
+      Eigen::Vector3d inward;
+      double depth = 0;
+      for(std::size_t i = begin; i < end; ++i)
+        fails[i] = push_fails(ws, vertices[i], inward, depth, s);
+    };
+#ifdef CGAL_LINKED_WITH_TBB
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) { test(range.begin(), range.end()); });
+#else
+    test(0, vertices.size());
+#endif
+    return fails;
+  }
+
+  // See Sliver_options::secure_boundary_pushes. In vertex order: every
+  // boundary vertex tested at once (in parallel), then each failing one
+  // given a new star, a vertex near an earlier change tested again first;
+  // a second round over the boundary vertices near the first round's
+  // changes; then the vertices still failing are counted.
+  void secure_pushes(Sliver_workspace_3<GT>& ws, Sliver_elimination_report& r, bool& cancelled)
+  {
+    const auto& mesh = ws.mesh();
+    std::vector<Index> work, next, failed, star;
+    for(Index v = 0; v < mesh.points.size(); ++v)
+      if(ws.on_boundary(v) && ws.vertex_cell(v) != no_index)
+        work.push_back(v);
+    // The guards of a change: no tet thinner than the thinnest there is (the
+    // explicit time step stays), none under min(the cells replaced,
+    // push_guard_deg or the mesh's worst angle if higher: the min dihedral
+    // never drops).
+    m_altitude_floor = std::numeric_limits<double>::infinity();
+    double worst = std::numeric_limits<double>::infinity();
+    for(Index c = 0; c < ws.capacity(); ++c)
+      if(ws.is_alive(c))
+      {
+        m_altitude_floor = std::min(m_altitude_floor, cells_min_altitude(&c, 1));
+        worst = std::min(worst, ws.min_dihedral(c));
+      }
+    m_push_min_dihedral = std::max(push_guard_deg * 3.14159265358979323846 / 180.0, worst);
+    Eigen::Vector3d inward;
+    double depth = 0;
+    // A change of the cells in m_slots changes the push test of the vertices
+    // that share a cell with one of theirs (the test reads the stars of v
+    // and of its neighbours): those on the boundary go to `out`.
+    std::vector<char> changed_near(mesh.points.size(), 0);
+    auto near_change = [&](std::vector<Index>& out) {
+      std::vector<Index> ring;
+      for(Index s : m_slots)
+        ring.insert(ring.end(), mesh.cells[s].begin(), mesh.cells[s].end());
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      for(Index u : ring)
+      {
+        star_of(ws, u, star);
+        for(Index k : star)
+          for(Index w : mesh.cells[k])
+            if(ws.on_boundary(w))
+            {
+              out.push_back(w);
+              changed_near[w] = 1;
+            }
+      }
+    };
+    for(int round = 0; round < 2 && !work.empty(); ++round)
+    {
+      next.clear();
+      std::fill(changed_near.begin(), changed_near.end(), 0);
+      if(m_visitor.should_stop())
+      {
+        cancelled = true;
+        return;
+      }
+      const std::vector<char> fails = pushes_failing(ws, work);
+      for(std::size_t i = 0; i < work.size(); ++i)
+      {
+        if((i & 255) == 0 && m_visitor.should_stop())
+        {
+          cancelled = true;
+          return;
+        }
+        const Index v = work[i];
+        if(changed_near[v] ? !push_fails(ws, v, inward, depth, m_push_scratch) : !fails[i])
+          continue;
+        star_of(ws, v, star);
+        push_of(ws, v, star, inward, depth);
+        if(secure_push(ws, v, inward, depth, r))
+        {
+          ++r.secured_pushes;
+          near_change(next);
+        }
+        else
+          failed.push_back(v);
+      }
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      work.swap(next);
+    }
+    // Still failing: the refused ones and those near the last round's changes.
+    failed.insert(failed.end(), work.begin(), work.end());
+    std::sort(failed.begin(), failed.end());
+    failed.erase(std::unique(failed.begin(), failed.end()), failed.end());
+    for(char f : pushes_failing(ws, failed))
+      r.unsecured_pushes += f != 0;
+  }
+
+  // The best change found for a push (Sliver_options::secure_boundary_pushes).
+  struct Push_fix
+  {
+    double worst = -1; // its worst min dihedral
+    enum { none, flip, insert } kind = none;
+    std::array<std::array<Index, 4>, 3> flip_cells{};
+    Index flip_pair[2] = {no_index, no_index};
+    std::vector<Index> cavity;
+    qm::Vec3 point{};
+  };
+
+  // The 2-3 flip of cell k with its neighbour across face i, if it beats
+  // `fix`, keeps the guards and passes v's push test.
+  void consider_flip(const Sliver_workspace_3<GT>& ws, Index v, const Eigen::Vector3d& inward, Index k, int i,
+                     Push_fix& fix)
+  {
+    const auto& mesh = ws.mesh();
+    const Index n = mesh.neighbors[k][i];
+    if(n == no_index)
+      return;
+    const Index d = apex_across(ws, k, i);
+    std::array<std::array<Index, 4>, 3> fresh;
+    double worst = 10, altitude = std::numeric_limits<double>::infinity();
+    if(d == no_index || !flip_23_cells(ws, k, i, d, fresh, worst, altitude))
+      return;
+    const Index pair[2] = {k, n};
+    if(worst <= fix.worst || worst < std::min({ws.min_dihedral(k), ws.min_dihedral(n), m_push_min_dihedral}) ||
+       altitude < m_altitude_floor || push_inverts(ws, v, inward, pair, 2, fresh.data(), 3, nullptr))
+      return;
+    fix.worst = worst;
+    fix.kind = Push_fix::flip;
+    fix.flip_cells = fresh;
+    fix.flip_pair[0] = k;
+    fix.flip_pair[1] = n;
+  }
+
+  // A point near `x0` (in or near cell c) with its Bowyer-Watson cavity or
+  // the least one, moved within the cavity's kernel to raise its worst
+  // angle; kept in `fix` as consider_flip() keeps a flip.
+  void consider_point(const Sliver_workspace_3<GT>& ws, Index v, const Eigen::Vector3d& inward, Index c,
+                      const qm::Vec3& x0, Push_fix& fix)
+  {
+    using Point_3 = typename GT::Point_3;
+    const auto& mesh = ws.mesh();
+    const auto& P = mesh.points;
+    const Point_3 q0(x0[0], x0[1], x0[2]);
+    c = walk_to(ws, c, q0);
+    if(c == no_index)
+      return; // outside
+    for(bool bowyer_watson : {true, false})
+    {
+      double worst_old = 10, worst_new = 10;
+      if(!insertion_cavity(ws, c, q0, bowyer_watson, -1, m_push_cavity, worst_old, worst_new, false))
+        continue;
+      const auto faces = cavity_faces(mesh, m_push_cavity);
+      m_cone.clear();
+      for(const auto& f : faces)
+        m_cone.push_back(Cone_cell{{f[0], f[1], f[2], no_index}, 3, tet_min_dihedral(P[f[0]], P[f[1]], P[f[2]], q0),
+                                   Index(m_cone.size())});
+      sort_cone(m_cone);
+      qm::Vec3 y = x0;
+      climb_apex(ws, 4, y, worst_new);
+      if(worst_new <= fix.worst || worst_new < std::min(worst_old, m_push_min_dihedral))
+        continue;
+      const Point_3 q(y[0], y[1], y[2]);
+      double altitude = std::numeric_limits<double>::infinity();
+      for(const auto& f : faces)
+        altitude = std::min(altitude, min_altitude(P[f[0]], P[f[1]], P[f[2]], q));
+      if(altitude < m_altitude_floor)
+        continue;
+      m_new_cells.clear();
+      for(const auto& f : faces)
+        m_new_cells.push_back({f[0], f[1], f[2], Index(P.size())});
+      if(push_inverts(ws, v, inward, m_push_cavity.data(), int(m_push_cavity.size()), m_new_cells.data(),
+                      int(m_new_cells.size()), &q))
+        continue;
+      fix.worst = worst_new;
+      fix.kind = Push_fix::insert;
+      fix.cavity = m_push_cavity;
+      fix.point = y;
+    }
+  }
+
+  // A new star for boundary vertex v (see Sliver_options::secure_boundary_pushes):
+  // flips across the faces opposite v and points below it; failing those,
+  // flips and points around the tets the push inverts (a neighbour's star
+  // may be the one that goes through).
+  bool secure_push(Sliver_workspace_3<GT>& ws, Index v, const Eigen::Vector3d& inward, double depth,
+                   Sliver_elimination_report& r)
+  {
+    const auto& mesh = ws.mesh();
+    std::vector<Index> star;
+    vertex_star(ws, v, star);
+    Push_fix fix;
+    for(Index k : star)
+      consider_flip(ws, v, inward, k, ws.index_in(k, v), fix);
+    const Eigen::Vector3d x = to_eigen(mesh.points[v]);
+    for(double t : {1.5, 2.0, 3.0})
+    {
+      const Eigen::Vector3d y = x + t * depth * inward;
+      consider_point(ws, v, inward, star.front(), qm::Vec3{y.x(), y.y(), y.z()}, fix);
+    }
+    if(fix.kind == Push_fix::none)
+    {
+      std::vector<Index> inverted;
+      push_inverts(ws, v, inward, nullptr, 0, nullptr, 0, nullptr, &inverted);
+      std::vector<qm::Vec3> candidates;
+      for(Index k : inverted)
+      {
+        for(int i = 0; i < 4; ++i)
+          consider_flip(ws, v, inward, k, i, fix);
+        insertion_candidates(ws, k, candidates);
+        for(const qm::Vec3& q : candidates)
+          consider_point(ws, v, inward, k, q, fix);
+      }
+    }
+    if(fix.kind == Push_fix::none)
+      return false;
+    if(fix.kind == Push_fix::flip)
+    {
+      ws.replace(fix.flip_pair, 2, fix.flip_cells.data(), 3, m_slots);
+      ++r.flips_23;
+      return true;
+    }
+    insert_point(ws, fix.point, fix.cavity);
     ++r.steiner_points;
     return true;
   }
@@ -1013,6 +1429,34 @@ private:
     return best >= 0;
   }
 
+  /// The cell holding `s`: a visibility walk from `c` (at most a few dozen
+  /// steps; the mesh near `c` need not be Delaunay, so a walk may cycle).
+  /// no_index if it leaves the mesh or takes longer.
+  static Index walk_to(const Sliver_workspace_3<GT>& ws, Index c, const typename GT::Point_3& s)
+  {
+    const auto& mesh = ws.mesh();
+    auto P = [&](Index v) -> const typename GT::Point_3& { return mesh.points[v]; };
+    Index start = c;
+    for(int step = 0; start != no_index; ++step)
+    {
+      if(step == 48)
+        return no_index;
+      int exit = -1;
+      for(int i = 0; i < 4 && exit < 0; ++i)
+      {
+        const auto& u = mesh.cells[start];
+        // s beyond facet i: the facet seen outward is positive with s.
+        if(GT().orientation_3_object()(P(u[outward_facet[i][0]]), P(u[outward_facet[i][1]]),
+                                       P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE)
+          exit = i;
+      }
+      if(exit < 0)
+        break;
+      start = mesh.neighbors[start][exit];
+    }
+    return start;
+  }
+
   /*!
    * The cavity of `s`: `c`, the cell holding `s` (found near `c`) and, if
    * `bowyer_watson`, the cells whose circumsphere holds `s`, grown until star-shaped
@@ -1033,26 +1477,7 @@ private:
       return GT().orientation_3_object()(P(u[outward_facet[i][1]]), P(u[outward_facet[i][0]]),
                                          P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE;
     };
-    // The cell holding s: a visibility walk from c (at most a few dozen
-    // steps; the mesh near c need not be Delaunay, so a walk may cycle).
-    Index start = c;
-    for(int step = 0; start != no_index; ++step)
-    {
-      if(step == 48)
-        return false;
-      int exit = -1;
-      for(int i = 0; i < 4 && exit < 0; ++i)
-      {
-        const auto& u = mesh.cells[start];
-        // s beyond facet i: the facet seen outward is positive with s.
-        if(GT().orientation_3_object()(P(u[outward_facet[i][0]]), P(u[outward_facet[i][1]]),
-                                       P(u[outward_facet[i][2]]), s) == CGAL::POSITIVE)
-          exit = i;
-      }
-      if(exit < 0)
-        break;
-      start = mesh.neighbors[start][exit];
-    }
+    const Index start = walk_to(ws, c, s);
     if(start == no_index)
       return false;
     m_in_cavity.begin(mesh.cells.size());
@@ -1210,6 +1635,11 @@ private:
   Vertex_move_options m_move;
   std::vector<Index> m_scratch_cells, m_scratch_ring, m_slots, m_star, m_touched, m_touched_vertices;
   std::vector<Cone_cell> m_cone;
+  // Scratch of the push test.
+  Push_scratch m_push_scratch;
+  std::vector<Index> m_push_cavity;
+  double m_altitude_floor = 0;
+  double m_push_min_dihedral = 0;
   // Cavity membership of `insertion_cavity()` (the workspace's visit marks
   // are taken by its sphere tests); scratch, hence mutable.
   mutable Visit_marks m_in_cavity;
@@ -1219,6 +1649,10 @@ private:
   std::vector<char> m_dirty; // per cell slot: worth trying
   std::vector<char> m_sd_dirty; // per cell slot: changed nearby since tried with the edge SD
   bool m_use_sd = true;      // the edge-SD criterion marks too (this pass)
+  // A change for a push makes no tet under min(the cells replaced, this):
+  // the sliver step's goal, below Sliver_options::min_dihedral_deg (at 15°,
+  // one of femur's 9 failing pushes finds no change; the count under 10° stays).
+  static constexpr double push_guard_deg = 10;
   static constexpr unsigned char max_move_tries = 2;
   static constexpr int max_kernel_searches = 3;
   std::vector<unsigned char> m_move_tries; // per vertex, this pass

@@ -87,6 +87,10 @@ struct Revised_delaunay_options
   bool surface_steiner_points = false;
   /// §3.9: flips and smoothing of the interior (sliver engineer's function).
   bool eliminate_slivers = true;
+  /// The sliver step's last step (Sliver_options::secure_boundary_pushes):
+  /// boundary vertices that a mass-spring push would leave folded get a new
+  /// star. Off saves its time (femur at g = 20: 18% of the run, bunny 17%).
+  bool secure_boundary_pushes = true;
 };
 
 /// What `revised_delaunay_mesh_3()` did, step by step.
@@ -141,6 +145,9 @@ struct Revised_delaunay_report
   std::size_t anchored_vertices = 0, unanchored_vertices = 0;
   /// Thin ears re-filled thicker, and those left (Sliver_options::thicken_boundary_ears).
   std::size_t thickened_ears = 0, thin_ears_left = 0;
+  /// Boundary vertices whose mass-spring push left a tet inverted, given a
+  /// new star, and those still failing (Sliver_options::secure_boundary_pushes).
+  std::size_t secured_pushes = 0, unsecured_pushes = 0;
 
   /// One line per step, as also put in `Mesh_result_3::notices`.
   std::vector<std::string> lines() const
@@ -175,7 +182,8 @@ struct Revised_delaunay_report
                   s(sliver_flips) + " flips, " + s(sliver_edge_removals) + " edge removals, " + s(sliver_moves) +
                   " moves, " + s(sliver_collapses) + " collapses, " + s(sliver_steiner_points) + " Steiner points; boundary vertices anchored " +
                   s(anchored_vertices) + ", left with boundary neighbours only " + s(unanchored_vertices) +
-                  "; thin ears thickened " + s(thickened_ears) + ", left " + s(thin_ears_left));
+                  "; thin ears thickened " + s(thickened_ears) + ", left " + s(thin_ears_left) +
+                  "; pushes secured " + s(secured_pushes) + ", still failing " + s(unsecured_pushes));
     return l;
   }
 };
@@ -642,6 +650,7 @@ private:
       for(Index v : b.vertices)
         protect[v] = true;
     Sliver_options so;
+    so.secure_boundary_pushes = m_options.secure_boundary_pushes;
     const Sliver_elimination_report sr = eliminate_slivers_3(m_mesh, so, &protect, m_visitor);
     m_report.sliver_flips = sr.flips_23 + sr.flips_32 + sr.flips_44;
     m_report.sliver_edge_removals = sr.edge_removals;
@@ -652,6 +661,8 @@ private:
     m_report.unanchored_vertices = sr.unanchored_vertices;
     m_report.thickened_ears = sr.thickened_ears;
     m_report.thin_ears_left = sr.thin_ears_left;
+    m_report.secured_pushes = sr.secured_pushes;
+    m_report.unsecured_pushes = sr.unsecured_pushes;
     tag_boundary();
     m_report.slivers_eliminated = true;
     dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);

@@ -74,15 +74,20 @@ struct Push_outcome
   std::vector<Index> inverted;      // tets left inverted, sorted
 };
 
-/// Parameters of the push (see Mass_spring_options in compute_simulation_fitness_3.h).
+/// Parameters of the push (see Mass_spring_options in compute_simulation_fitness_3.h,
+/// whose defaults are these; the sliver step's push test uses them too).
 struct Push_parameters
 {
-  double young_modulus;
-  double depth_fraction;
-  int rings;
-  double damping;
-  std::size_t max_steps;
-  double rest_tolerance;
+  double young_modulus = 3000;
+  double depth_fraction = 0.5;
+  int rings = 2;
+  double damping = 0.1;
+  std::size_t max_steps = 20000;
+  double rest_tolerance = 1e-6;
+  /// End the push at rest under the hold when no tet is inverted there (a
+  /// screening: released, such a vertex comes back). The check itself runs
+  /// both phases.
+  bool stop_if_held_unfolded = false;
 };
 
 /*!
@@ -198,12 +203,7 @@ inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const st
     return false;
   };
 
-  x[std::size_t(ps)] = rest[p] + out.depth * inward;
-  out.converged = relax(true);
-  v[std::size_t(ps)].setZero();
-  out.converged = relax(false) && out.converged;
-
-  // The tets of the region left inverted (exact orientation of the doubles).
+  // The tets of the region inverted now (exact orientation of the doubles).
   const auto orientation = CGAL::Epick().orientation_3_object();
   std::vector<Index> touched;
   for(Index vi : sorted_region)
@@ -215,10 +215,25 @@ inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const st
     const Eigen::Vector3d& q = s >= 0 ? x[std::size_t(s)] : rest[w];
     return CGAL::Epick::Point_3(q.x(), q.y(), q.z());
   };
-  for(Index c : touched)
-    if(orientation(position(cells[c][0]), position(cells[c][1]), position(cells[c][2]), position(cells[c][3])) !=
-       CGAL::POSITIVE)
-      out.inverted.push_back(c);
+  auto inverted = [&](std::vector<Index>& found) {
+    found.clear();
+    for(Index c : touched)
+      if(orientation(position(cells[c][0]), position(cells[c][1]), position(cells[c][2]), position(cells[c][3])) !=
+         CGAL::POSITIVE)
+        found.push_back(c);
+  };
+
+  x[std::size_t(ps)] = rest[p] + out.depth * inward;
+  out.converged = relax(true);
+  if(prm.stop_if_held_unfolded && out.converged)
+  {
+    inverted(out.inverted);
+    if(out.inverted.empty())
+      return out;
+  }
+  v[std::size_t(ps)].setZero();
+  out.converged = relax(false) && out.converged;
+  inverted(out.inverted);
   return out;
 }
 
