@@ -31,12 +31,13 @@ add_test(NAME cli.rd_mesh.all_three_valid
           $<TARGET_FILE:rd_mesh> ${RD_DATA_DIR}/meshes/sphere.off)
 
 # A run that loses surface facets (recovery off: the paper's centroid cut
-# alone) fails: exit 1, the first missing facets named, no file written;
+# alone) fails: exit 1, the first missing facets named, how many were
+# missing before the cut, no file written;
 # --allow-missing-facets writes it with a warning (homer: the cut then
 # happens to give a valid mesh, as in issue 13).
 add_test(NAME cli.rd_mesh.missing_facets_fail
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:rd_mesh>|${RD_DATA_DIR}/meshes/femur.off|--algorithm|revised|--recovery|off|--granularity|20|--output|${rd_rev_out}/lost.mesh"
-          "-DMESSAGE=revised mesher failed: the surface was not kept: [0-9]+ of [0-9]+ facets missing \\(first: facet [0-9]+ \\(vertices [0-9]+ [0-9]+ [0-9]+\\)"
+          "-DMESSAGE=revised mesher failed: the surface was not kept: [0-9]+ of [0-9]+ facets missing \\(first: facet [0-9]+ \\(vertices [0-9]+ [0-9]+ [0-9]+\\).* \\(boundary recovery off: [0-9]+ missing before the cut\\)"
           -DOUTPUT=${rd_rev_out}/lost.mesh -DEXIT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 add_test(NAME cli.rd_mesh.allow_missing_facets
   COMMAND /usr/bin/python3 -c "import os,subprocess,sys; out=sys.argv[2]; os.path.exists(out) and os.remove(out); p=subprocess.run([sys.argv[1],sys.argv[3],'--algorithm','revised','--recovery','off','--granularity','20','--allow-missing-facets','--output',out,'--quiet'],capture_output=True,text=True); assert p.returncode==0, p.stderr; assert 'warning: revised mesher failed: the surface was not kept' in p.stderr, p.stderr; assert os.path.getsize(out)>0"

@@ -265,7 +265,16 @@ public:
     missing_surface_elements(m_mesh, m_surface_points, m_facets, result.missing_facets, result.missing_vertices);
     std::string why;
     if(!result.missing_facets.empty())
+    {
       why = describe_missing_facets(result.missing_facets, m_facets);
+      // Where they went: a facet the recovery could not make leaves the cut
+      // without it, and the cut's centroid tests then lose more.
+      const std::size_t before_cut = m_report.facets_still_missing;
+      if(!m_options.recover_boundary)
+        why += " (boundary recovery off: " + std::to_string(before_cut) + " missing before the cut)";
+      else if(result.missing_facets.size() > before_cut)
+        why += " (" + std::to_string(before_cut) + " still missing after the boundary recovery, the others lost by the cut)";
+    }
     if(!result.missing_vertices.empty())
       why += (why.empty() ? "" : "; ") + std::to_string(result.missing_vertices.size()) + " surface vertices lost (first: " +
              std::to_string(result.missing_vertices.front()) + ")";
