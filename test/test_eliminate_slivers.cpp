@@ -568,13 +568,7 @@ std::vector<Index> inverting_pushes(const Mesh& m)
   std::vector<Eigen::Vector3d> x;
   for(const auto& p : m.points)
     x.emplace_back(p.x(), p.y(), p.z());
-  std::vector<double> mass(x.size(), 0);
-  for(const auto& t : m.cells)
-  {
-    const double volume = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).dot(x[t[3]] - x[t[0]]) / 6;
-    for(Index u : t)
-      mass[u] += volume / 4;
-  }
+  const std::vector<double> mass = sim::volume_masses(x, m.cells);
   std::vector<Eigen::Vector3d> normal(x.size(), Eigen::Vector3d::Zero());
   for(const auto& f : m.boundary)
   {

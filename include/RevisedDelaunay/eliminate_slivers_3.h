@@ -642,7 +642,7 @@ private:
   // Scratch of one push test (one per thread when they run in parallel).
   struct Push_scratch
   {
-    std::vector<Index> star, vertices, slots, kept;
+    std::vector<Index> own_star, star, vertices, slots, kept;
     std::vector<std::array<Index, 4>> cells;
   };
 
@@ -777,11 +777,10 @@ private:
   static bool push_fails(const Sliver_workspace_3<GT>& ws, Index v, Eigen::Vector3d& inward, double& depth,
                          Push_scratch& s)
   {
-    std::vector<Index> star;
-    star_of(ws, v, star);
-    if(star.empty() || !push_of(ws, v, star, inward, depth))
+    star_of(ws, v, s.own_star);
+    if(s.own_star.empty() || !push_of(ws, v, s.own_star, inward, depth))
       return false;
-    if(push_stays_in_star(ws, v, star, to_eigen(ws.mesh().points[v]) + depth * inward))
+    if(push_stays_in_star(ws, v, s.own_star, to_eigen(ws.mesh().points[v]) + depth * inward))
       return false;
     return push_inverts(ws, v, inward, nullptr, 0, nullptr, 0, nullptr, s);
   }

@@ -64,6 +64,22 @@ inline Spring_graph make_spring_graph(const std::vector<Eigen::Vector3d>& x,
   return g;
 }
 
+/// Lumped masses of unit density: a quarter of each incident tet's volume.
+/// The push is scale free, so the sliver step's test uses these; the
+/// fitness check uses lumped_masses() with the material's density.
+inline std::vector<double> volume_masses(const std::vector<Eigen::Vector3d>& x,
+                                         const std::vector<std::array<Index, 4>>& cells)
+{
+  std::vector<double> mass(x.size(), 0);
+  for(const auto& t : cells)
+  {
+    const double volume = std::abs((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).dot(x[t[3]] - x[t[0]])) / 6;
+    for(Index u : t)
+      mass[u] += volume / 4;
+  }
+  return mass;
+}
+
 /// What one push did.
 struct Push_outcome
 {

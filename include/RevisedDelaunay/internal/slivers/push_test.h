@@ -13,8 +13,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
-#include <limits>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -51,19 +49,10 @@ bool push_leaves_inverted(Index v, const Eigen::Vector3d& inward, const std::vec
     x[i] = Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
   }
   std::vector<std::array<Index, 4>> local_cells(cells.size());
-  std::vector<double> mass(ids.size(), 0);
   for(std::size_t c = 0; c < cells.size(); ++c)
-  {
     for(int k = 0; k < 4; ++k)
       local_cells[c][k] = local(cells[c][k]);
-    const auto& t = local_cells[c];
-    const double volume = std::abs((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).dot(x[t[3]] - x[t[0]])) / 6;
-    for(Index u : t)
-      mass[u] += volume / 4;
-  }
-  for(double& m : mass)
-    if(!(m > 0))
-      m = std::numeric_limits<double>::min(); // a held vertex with no cell here: never moves
+  const std::vector<double> mass = sim::volume_masses(x, local_cells);
   const sim::Spring_graph g = sim::make_spring_graph(x, local_cells);
   sim::Push_parameters prm;
   prm.young_modulus = 1;
