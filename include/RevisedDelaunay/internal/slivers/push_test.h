@@ -27,7 +27,7 @@ namespace internal {
  * stiffness is its length, masses are volumes, the step follows both), so
  * the mesh's units do not matter. A push that folds nothing while held is
  * taken to come back and is not released (femur at g = 20: 72 of the 353
- * pushes tested, 5% of the time steps). True if a tet is left inverted;
+ * pushes tested, 5% of the time steps; scripts/profile/push_screen.cpp). True if a tet is left inverted;
  * their places in `cells` go to `inverted` if given.
  */
 template <class Position>
