@@ -18,7 +18,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -153,15 +156,20 @@ inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const st
   std::vector<Eigen::Vector3d> x(n), v(n, Eigen::Vector3d::Zero());
   for(std::size_t i = 0; i < n; ++i)
     x[i] = rest[sorted_region[i]];
-  // Springs of each moving vertex: to another moving one (its slot) or to a
-  // held one (its rest position).
+  // The springs, each once: between two moving vertices (slots a < b) or
+  // from a moving one to a held one (b < 0, its rest position `held`). Each
+  // moving vertex lists its springs in the graph's order with the sign of
+  // its end, so that a step computes every spring's length once and still
+  // sums each vertex's forces in the same order as a spring-by-spring loop.
   struct Spring
   {
-    std::ptrdiff_t other;
+    std::ptrdiff_t a, b;
     Eigen::Vector3d held;
     double rest, k;
   };
-  std::vector<std::vector<Spring>> springs(n);
+  std::vector<Spring> springs;
+  std::vector<std::size_t> first(n + 1, 0); // CSR of each vertex's ends
+  std::vector<std::ptrdiff_t> end_of;       // spring index + 1, negated at the b end
   double shortest = std::numeric_limits<double>::infinity(), pushed_shortest = shortest;
   std::vector<double> omega2(n, 0);
   for(std::size_t i = 0; i < n; ++i)
@@ -172,12 +180,27 @@ inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const st
       const Index u = g.neighbor[k];
       const double l = g.rest_length[k];
       const std::ptrdiff_t s = slot_of(u);
-      springs[i].push_back(Spring{s, rest[u], l, prm.young_modulus * l});
+      if(s >= 0 && std::size_t(s) < i)
+      {
+        // Made from the other end; the graph is symmetric, its rest length
+        // the same bits (the norm of the negated difference).
+        std::ptrdiff_t e = 0;
+        for(std::size_t j = first[std::size_t(s)]; j < first[std::size_t(s) + 1]; ++j)
+          if(end_of[j] > 0 && springs[std::size_t(end_of[j] - 1)].b == std::ptrdiff_t(i))
+            e = end_of[j];
+        end_of.push_back(-e);
+      }
+      else
+      {
+        springs.push_back(Spring{std::ptrdiff_t(i), s, rest[u], l, prm.young_modulus * l});
+        end_of.push_back(std::ptrdiff_t(springs.size()));
+      }
       shortest = std::min(shortest, l);
       if(vi == p)
         pushed_shortest = std::min(pushed_shortest, l);
       omega2[i] += 2 * prm.young_modulus * l / mass[vi];
     }
+    first[i + 1] = end_of.size();
   }
   // Gershgorin's bound on the largest squared frequency, halved for the
   // geometric stiffness of stretched springs.
@@ -187,22 +210,38 @@ inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const st
   const double limit = prm.rest_tolerance * shortest;
 
   auto relax = [&](bool hold) {
-    std::vector<Eigen::Vector3d> f(n);
+    std::vector<Eigen::Vector3d> f(n), d(springs.size());
+    std::vector<double> t(springs.size());
+    std::vector<char> stretched(springs.size());
     for(std::size_t step = 0; step < prm.max_steps; ++step)
     {
-      double largest = 0;
+      for(std::size_t e = 0; e < springs.size(); ++e)
+      {
+        const Spring& s = springs[e];
+        d[e] = (s.b >= 0 ? x[std::size_t(s.b)] : s.held) - x[std::size_t(s.a)];
+        const double len = d[e].norm();
+        stretched[e] = len > 0;
+        if(len > 0)
+          t[e] = s.k * (len - s.rest) / len;
+      }
       for(std::size_t i = 0; i < n; ++i)
       {
         Eigen::Vector3d force = Eigen::Vector3d::Zero();
-        for(const Spring& s : springs[i])
+        for(std::size_t j = first[i]; j < first[i + 1]; ++j)
         {
-          const Eigen::Vector3d d = (s.other >= 0 ? x[std::size_t(s.other)] : s.held) - x[i];
-          const double len = d.norm();
-          if(len > 0)
-            force += s.k * (len - s.rest) / len * d;
+          const std::size_t e = std::size_t(std::abs(end_of[j]) - 1);
+          if(!stretched[e])
+            continue;
+          if(end_of[j] > 0)
+            force += t[e] * d[e];
+          else // x[a] - x[b] is exactly -(x[b] - x[a])
+            force -= t[e] * d[e];
         }
         f[i] = force / mass[sorted_region[i]];
       }
+      // The largest move and acceleration by their squares: a square root
+      // is monotone, so the root of the largest is the largest root.
+      double move2 = 0, force2 = 0;
       for(std::size_t i = 0; i < n; ++i)
       {
         if(hold && std::ptrdiff_t(i) == ps)
@@ -210,8 +249,10 @@ inline Push_outcome push_vertex(Index p, const Eigen::Vector3d& inward, const st
         v[i] = (1 - prm.damping) * v[i] + dt * f[i];
         const Eigen::Vector3d move = dt * v[i];
         x[i] += move;
-        largest = std::max({largest, move.norm(), dt * dt * f[i].norm()});
+        move2 = std::max(move2, move.squaredNorm());
+        force2 = std::max(force2, f[i].squaredNorm());
       }
+      const double largest = std::max(std::sqrt(move2), dt * dt * std::sqrt(force2));
       ++out.steps;
       if(step >= 8 && largest < limit)
         return true;
