@@ -45,7 +45,8 @@ const char* usage =
     "  --seed N               random seed of the randomized steps (default: 0)\n"
     "  --repair               fill the holes of an open surface\n"
     "  --allow-missing-facets write the mesh even when a surface facet or vertex the mesher\n"
-    "                         promises to keep is missing (a warning, not an error)\n"
+    "                         promises to keep is missing (a warning, not an error); the\n"
+    "                         revised mesher then runs its sliver step on such a mesh too\n"
     "  --surface-steiner-points  revised: experimental last resort of the boundary recovery\n"
     "                         (points put on the surface, then taken off; slow, not complete)\n"
     "images (paper §3.1):\n"
@@ -126,7 +127,10 @@ Options parse(int argc, char** argv)
         throw Input_error(Input_error_kind::invalid_parameter, "--threads must be in [1, 1024]");
     }
     else if(a == "--allow-missing-facets")
+    {
       o.allow_missing_facets = true;
+      o.revised.eliminate_slivers_after_failed_recovery = true; // the mesh written is optimized as usual
+    }
     else if(a == "--surface-steiner-points")
       o.revised.surface_steiner_points = true;
     else if(a == "--surface")

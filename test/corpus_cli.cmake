@@ -32,4 +32,13 @@ if(TARGET rd_corpus AND EXISTS ${RD_DATA_DIR}/meshes/femur.off)
             ${RD_DATA_DIR}/meshes/boeing.off ${RD_DATA_DIR}/meshes/oblong.off)
   set_tests_properties(corpus.cad_flat_quads PROPERTIES PASS_REGULAR_EXPRESSION "summary: 2 runs, 0 broke a promise"
                                                         TIMEOUT 900)
+  # CAD parts whose exactly planar faces carry long fans of facets that
+  # the Delaunay tetrahedralization crosses inside the plane (session 16's
+  # flip in the plane, recover_edges.h): turbine and oblong-shuffled failed
+  # as given, anchor's scaled copies too; every facet kept, at g = 20.
+  add_test(NAME corpus.cad_planar_fans
+    COMMAND $<TARGET_FILE:rd_corpus> --quiet --granularity 20 --variants original,scale1e-3 --algorithms revised
+            ${RD_DATA_DIR}/meshes/turbine.off ${RD_DATA_DIR}/meshes/oblong-shuffled.off ${RD_DATA_DIR}/meshes/anchor.off)
+  set_tests_properties(corpus.cad_planar_fans PROPERTIES PASS_REGULAR_EXPRESSION "summary: 6 runs, 0 broke a promise"
+                                                         TIMEOUT 900)
 endif()

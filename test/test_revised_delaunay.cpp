@@ -403,6 +403,20 @@ internal::Working_mesh<Surface_kernel::Point_3> bipyramid()
   return m;
 }
 
+// The volume of the alive cells, each expected positive (exact).
+double alive_volume(const internal::Working_mesh<Surface_kernel::Point_3>& m)
+{
+  double v = 0;
+  for(std::size_t c = 0; c < m.cells.size(); ++c)
+    if(m.alive[c])
+    {
+      const auto& t = m.cells[c];
+      EXPECT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE);
+      v += CGAL::to_double(CGAL::volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]));
+    }
+  return v;
+}
+
 } // namespace
 
 TEST(BoundaryRecovery, AdjacencySelfCheckFindsBrokenLinksAndThirdCells)
@@ -496,18 +510,7 @@ TEST(BoundaryRecovery, SurfacePointIsPutOnAMissingEdgeThenTakenOff)
   m.cells = {{{0, 1, 2, 3}}, {{1, 0, 2, 4}}};
   m.neighbors = {{{no_index, no_index, no_index, 1}}, {{no_index, no_index, no_index, 0}}};
   m.alive = {1, 1};
-  auto volume = [&]() {
-    double v = 0;
-    for(std::size_t c = 0; c < m.cells.size(); ++c)
-      if(m.alive[c])
-      {
-        const auto& t = m.cells[c];
-        EXPECT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]),
-                  CGAL::POSITIVE);
-        v += CGAL::to_double(CGAL::volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]));
-      }
-    return v;
-  };
+  auto volume = [&]() { return alive_volume(m); };
   const double before = volume();
   // The outward facets of tetrahedron a b d e (0 1 3 4).
   std::vector<internal::Triple> facets;
@@ -678,6 +681,114 @@ TEST(BoundaryRecovery, SchoenhardtPolyhedronKeepsEveryFacet)
       EXPECT_GE(rep.steiner_points, 1u) << g;
     }
   }
+}
+
+// The flip in a plane (recover_edges.h): edge u w of the convex quad
+// u p w q in z = 0 becomes p q. The ring above the plane (p, x1, x2, q) is
+// twisted so that no ring triangulation with p q is valid (remove_edge()
+// refuses), so the side above is re-filled as a cone from a free point.
+TEST(BoundaryRecovery, FlipInAPlaneMakesTheOtherDiagonal)
+{
+  using K = Surface_kernel;
+  internal::Working_mesh<K::Point_3> m;
+  const Index u = 0, w = 1, p = 2, q = 3, x1 = 4, x2 = 5, y = 6;
+  m.points = {K::Point_3(-1, 0, 0),       K::Point_3(1, 0, 0),         K::Point_3(0, -1, 0), K::Point_3(0, 1, 0),
+              K::Point_3(2, -0.22, 0.24), K::Point_3(-1.6, 0.09, 0.74), K::Point_3(0, 0, -1)};
+  // The star of u w, ring p x1 x2 q y, each cell (u, w, r_k, r_k+1) or its
+  // mirror, whichever is positive (the same for all of them).
+  const Index ring[5] = {p, x1, x2, q, y};
+  const bool mirror = CGAL::orientation(m.points[u], m.points[w], m.points[p], m.points[x1]) != CGAL::POSITIVE;
+  for(int k = 0; k < 5; ++k)
+  {
+    std::array<Index, 4> t{u, w, ring[k], ring[(k + 1) % 5]};
+    if(mirror)
+      std::swap(t[0], t[1]);
+    ASSERT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE) << k;
+    m.cells.push_back(t);
+  }
+  // Neighbours: cell k and k + 1 share (u, w, ring[k + 1]); the others are open.
+  m.neighbors.assign(5, {{no_index, no_index, no_index, no_index}});
+  for(int k = 0; k < 5; ++k)
+  {
+    const int next = (k + 1) % 5;
+    m.neighbors[std::size_t(k)][std::size_t(m.index_of(Index(k), ring[k]))] = Index(next);
+    m.neighbors[std::size_t(next)][std::size_t(m.index_of(Index(next), ring[(next + 1) % 5]))] = Index(k);
+  }
+  m.alive.assign(5, 1);
+  ASSERT_EQ(internal::adjacency_errors(m), 0u);
+  auto volume = [&]() { return alive_volume(m); };
+  const double before = volume();
+  const internal::Face_set hard_faces;
+  const internal::Edge_set hard_edges;
+  std::vector<Index> kind = {0, 1, 2, 3, 4, 5, 6}; // every vertex fixed
+  internal::Recovery_workspace<K> ws(m, hard_faces, hard_edges, kind, 0);
+  {
+    internal::Working_mesh<K::Point_3> copy = m;
+    std::vector<Index> kind_copy = kind;
+    internal::Recovery_workspace<K> other(copy, hard_faces, hard_edges, kind_copy, 0);
+    const std::array<Index, 2> want{p, q};
+    ASSERT_FALSE(other.remove_edge(u, w, &want)) << "the ring admits p q: not the case this test is about";
+  }
+  internal::Edge_recovery<K> edges(ws);
+  ASSERT_TRUE(ws.has_edge(u, w));
+  ASSERT_TRUE(edges.flip_in_plane(u, w, p, q));
+  EXPECT_FALSE(ws.has_edge(u, w));
+  EXPECT_TRUE(ws.has_edge(p, q));
+  EXPECT_TRUE(ws.has_face(p, q, u));
+  EXPECT_TRUE(ws.has_face(p, q, w));
+  EXPECT_EQ(ws.counts().steiner_points, 1u); // the side above: a free point, off the plane
+  EXPECT_EQ(m.points.size(), 8u);
+  EXPECT_GT(CGAL::to_double(m.points[7].z()), 0);
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+  EXPECT_NEAR(volume(), before, 1e-12 * before);
+}
+
+// A run whose boundary recovery leaves a facet missing fails whatever the
+// sliver step does, so the step is skipped and the report says why, unless
+// the caller asks for it (rd_mesh --allow-missing-facets). The input is
+// joint.off scaled by 1e-3 (rd_corpus's scale1e-3 copy), one of the CAD
+// copies the recovery does not finish yet (doc/corpus.md).
+TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
+{
+  Surface_mesh_3 s = rd_test::sample_surface("joint.off");
+  for(auto v : s.vertices())
+  {
+    const auto& p = s.point(v);
+    s.point(v) = Surface_mesh_3::Point(1e-3 * p.x(), 1e-3 * p.y(), 1e-3 * p.z());
+  }
+  Surface_input_report input;
+  s = prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies
+  // Records the stages; stops the run once the sliver step has begun (on
+  // this mesh the step takes seconds).
+  struct Stop_at_slivers : Default_mesher_visitor
+  {
+    std::vector<std::string> stages;
+    void on_stage_begin(const char* stage) { stages.push_back(stage); }
+    bool should_stop() const { return !stages.empty() && stages.back() == "sliver elimination"; }
+    bool reached() const { return std::find(stages.begin(), stages.end(), "sliver elimination") != stages.end(); }
+  } first, second;
+  Revised_delaunay_options o;
+  o.granularity = 20;
+  Revised_delaunay_report skipped, ran;
+  const Mesh_result_3<> a = revised_delaunay_mesh_3(s, o, first, &skipped);
+  if(skipped.facets_still_missing == 0)
+    GTEST_SKIP() << "the recovery now keeps every facet of this copy: give this test another failing input";
+  EXPECT_EQ(a.status, Mesh_status::failed);
+  EXPECT_FALSE(a.missing_facets.empty());
+  EXPECT_FALSE(first.reached());
+  EXPECT_FALSE(skipped.slivers_eliminated);
+  EXPECT_NE(skipped.slivers_skipped.find("facets missing"), std::string::npos) << skipped.slivers_skipped;
+  EXPECT_TRUE(std::any_of(a.notices.begin(), a.notices.end(),
+                          [](const std::string& n) { return n.rfind("slivers: skipped: ", 0) == 0; }));
+  const Mesh_validity va = check_validity(a.mesh); // positive and conforming, the boundary not a manifold
+  EXPECT_EQ(va.inverted_cells + va.flat_cells + va.non_conforming_facets + va.folded_facets, 0u);
+  // Asked for, the step runs.
+  o.eliminate_slivers_after_failed_recovery = true;
+  const Mesh_result_3<> b = revised_delaunay_mesh_3(s, o, second, &ran);
+  EXPECT_NE(b.status, Mesh_status::success); // failed (the step stopped early) or cancelled
+  EXPECT_TRUE(second.reached());
+  EXPECT_TRUE(ran.slivers_skipped.empty());
+  EXPECT_EQ(ran.facets_still_missing, skipped.facets_still_missing);
 }
 
 // A run that loses facets must say so: with the recovery off, the centroid

@@ -87,6 +87,12 @@ struct Revised_delaunay_options
   bool surface_steiner_points = false;
   /// §3.9: flips and smoothing of the interior (sliver engineer's function).
   bool eliminate_slivers = true;
+  /// Run §3.9 also when the boundary recovery left a facet missing. The run
+  /// fails then whatever the sliver step does, so by default it is skipped
+  /// and the failure comes at once (anchor rotated: 4 s instead of 53 s);
+  /// on, for a caller who takes the failed mesh anyway (`rd_mesh
+  /// --allow-missing-facets`).
+  bool eliminate_slivers_after_failed_recovery = false;
   /// The sliver step's last step (Sliver_options::secure_boundary_pushes):
   /// boundary vertices that a mass-spring push would leave folded get a new
   /// star. Off saves its time (femur at g = 20: 18% of the run, bunny 17%).
@@ -148,6 +154,8 @@ struct Revised_delaunay_report
   /// Boundary vertices whose mass-spring push left a tet inverted, given a
   /// new star, and those still failing (Sliver_options::secure_boundary_pushes).
   std::size_t secured_pushes = 0, unsecured_pushes = 0;
+  /// Why §3.9 did not run, if it was asked for and skipped.
+  std::string slivers_skipped;
 
   /// One line per step, as also put in `Mesh_result_3::notices`.
   std::vector<std::string> lines() const
@@ -184,6 +192,8 @@ struct Revised_delaunay_report
                   s(anchored_vertices) + ", left with boundary neighbours only " + s(unanchored_vertices) +
                   "; thin ears thickened " + s(thickened_ears) + ", left " + s(thin_ears_left) +
                   "; pushes secured " + s(secured_pushes) + ", still failing " + s(unsecured_pushes));
+    else if(!slivers_skipped.empty())
+      l.push_back("slivers: skipped: " + slivers_skipped);
     return l;
   }
 };
@@ -653,6 +663,16 @@ private:
     m_report.below_10_after = m_report.below_10_before;
     if(!m_options.eliminate_slivers)
       return true;
+    // A facet the recovery could not make, or a lost surface vertex, fails
+    // the run (check_promise()): no sliver step can bring them back.
+    if(m_options.recover_boundary && !m_options.eliminate_slivers_after_failed_recovery &&
+       (m_report.facets_still_missing > 0 || m_report.lost_remaining > 0 || m_report.adjacency_errors > 0))
+    {
+      m_report.slivers_skipped = "the boundary recovery left " + std::to_string(m_report.facets_still_missing) +
+                                 " facets missing, so the run fails "
+                                 "(Revised_delaunay_options::eliminate_slivers_after_failed_recovery runs it anyway)";
+      return true;
+    }
 #ifdef REVISED_DELAUNAY_HAS_SLIVER_ELIMINATION
     std::vector<bool> protect(m_mesh.points.size(), false);
     for(const Boundary_facet& b : m_mesh.boundary)

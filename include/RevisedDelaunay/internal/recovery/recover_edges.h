@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -471,9 +472,172 @@ private:
           return true;
       }
     }
+    if(m_ws.orient(s, t, u, w) == CGAL::ZERO && flip_in_plane(u, w, s, t))
+      return true;
     return m_ws.remove_edge(u, w);
   }
 
+public:
+  /*!
+   * The flip of edge (u, w) in the plane it shares with the segment (a, b)
+   * it crosses (an exactly planar face of the input): its two ring
+   * vertices p and q in that plane make the other diagonal of the quad
+   * (u, p, w, q), if that quad is strictly convex, as an edge flip of a 2D
+   * triangulation would (two_cone_flip()). Repeated, this inserts the
+   * segment into the plane's triangulation (Sloan's edge insertion),
+   * whatever the rings above and below the plane look like.
+   */
+  bool flip_in_plane(Index u, Index w, Index a, Index b)
+  {
+    const auto& m = m_ws.mesh();
+    std::vector<Index> cells, ring;
+    if(!m_ws.edge_ring(u, w, cells, ring))
+      return false;
+    const Index ref = (a == u || a == w) ? b : a; // in the plane, off the line (u, w)
+    std::vector<Index> flat;
+    for(Index r : ring)
+      if(m_ws.orient(u, w, ref, r) == CGAL::ZERO)
+        flat.push_back(r);
+    if(flat.size() != 2)
+      return false;
+    const auto coplanar_orientation = GT().coplanar_orientation_3_object();
+    const auto collinear = GT().collinear_3_object();
+    const Point_3 &U = m.points[u], &W = m.points[w], &P = m.points[flat[0]], &Q = m.points[flat[1]];
+    // A strictly convex quad (u, p, w, q), else (p, q) is not inside it
+    // (the collinear cases first: coplanar_orientation() needs a triangle).
+    if(collinear(U, W, P) || collinear(U, W, Q) || collinear(P, Q, U) || collinear(P, Q, W) ||
+       coplanar_orientation(U, W, P, Q) != CGAL::NEGATIVE || coplanar_orientation(P, Q, U, W) != CGAL::NEGATIVE)
+      return false;
+    return two_cone_flip(u, w, flat[0], flat[1]);
+  }
+
+  /*!
+   * Removes edge (u, w) for the diagonal (p, q) of two of its ring
+   * vertices: by a ring triangulation with (p, q) (remove_edge()), else by
+   * the two triangles (p, q, u) and (p, q, w), which split the star of
+   * (u, w) in two sides (the ring's arcs from p to q and from q to p), each
+   * re-filled as a cone over its ring faces and the two triangles: from a
+   * ring vertex that sees them all, else from a free point of the side's
+   * kernel, else from a point ever closer to the middle of (u, w) or of
+   * (p, q), on the side's side. Where (u, p, w, q) is a strictly convex
+   * planar quad, a side always has such a point: those just off the plane
+   * by the middle of (u, w) see its faces strictly. replace() checks it all.
+   */
+  bool two_cone_flip(Index u, Index w, Index p, Index q)
+  {
+    const std::array<Index, 2> want{p, q};
+    if(m_ws.remove_edge(u, w, &want))
+      return true;
+    const auto& m = m_ws.mesh();
+    std::vector<Index> cells, ring;
+    if(!m_ws.edge_ring(u, w, cells, ring) || m_ws.is_hard_edge(u, w))
+      return false;
+    const std::size_t n = ring.size();
+    const std::size_t ip = std::size_t(std::find(ring.begin(), ring.end(), p) - ring.begin()),
+                      iq = std::size_t(std::find(ring.begin(), ring.end(), q) - ring.begin());
+    if(ip == n || iq == n || (ip + 1) % n == iq || (iq + 1) % n == ip)
+      return false; // not on the ring, or a ring edge
+    // Cell k, (u, w, ring[k], ring[k + 1]), is on side 0 for k in [ip, iq).
+    std::vector<char> side_of(cells.size(), 1);
+    for(std::size_t k = ip; k != iq; k = (k + 1) % n)
+      side_of[k] = 0;
+    std::vector<Region_face> outer, side[2];
+    m_fill.boundary(cells, outer);
+    for(const Region_face& f : outer)
+      side[std::size_t(side_of[std::size_t(std::find(cells.begin(), cells.end(), f.cell) - cells.begin())])].push_back(f);
+    // Each side's ring vertex farthest from the plane of (p, q, u) tells
+    // which way the side lies from the new triangles.
+    const Point_3 U = m.points[u], W = m.points[w], P = m.points[p], Q = m.points[q]; // add_point() may move them
+    Index ref[2] = {no_index, no_index};
+    for(int sd = 0; sd < 2; ++sd)
+    {
+      double far = 0;
+      for(std::size_t k = sd == 0 ? (ip + 1) % n : (iq + 1) % n; k != (sd == 0 ? iq : ip); k = (k + 1) % n)
+      {
+        const double d = std::abs(orientation_det(P, Q, U, m.points[ring[k]]));
+        if(d > far || ref[sd] == no_index)
+          far = d, ref[sd] = ring[k];
+      }
+    }
+    if(ref[0] == no_index || ref[1] == no_index)
+      return false;
+    const CGAL::Orientation o0 = m_ws.orient(p, q, u, ref[0]), o1 = m_ws.orient(p, q, w, ref[0]);
+    if(o0 == CGAL::ZERO || o1 == CGAL::ZERO || m_ws.orient(p, q, u, ref[1]) != -o0 ||
+       m_ws.orient(p, q, w, ref[1]) != -o1)
+      return false; // the triangles do not part the sides
+    // Outward from side 0 is away from ref[0].
+    side[0].push_back(o0 == CGAL::NEGATIVE ? Region_face{p, q, u, no_index} : Region_face{q, p, u, no_index});
+    side[0].push_back(o1 == CGAL::NEGATIVE ? Region_face{p, q, w, no_index} : Region_face{q, p, w, no_index});
+    side[1].push_back(o0 == CGAL::NEGATIVE ? Region_face{q, p, u, no_index} : Region_face{p, q, u, no_index});
+    side[1].push_back(o1 == CGAL::NEGATIVE ? Region_face{q, p, w, no_index} : Region_face{p, q, w, no_index});
+
+    std::vector<Cell> fresh;
+    std::size_t added = 0;
+    auto take_back = [&]() {
+      for(; added > 0; --added)
+        m_ws.remove_last_point();
+      return false;
+    };
+    auto sees_all = [&](const std::vector<Region_face>& faces, const Point_3& x) {
+      for(const Region_face& f : faces)
+        if(m_ws.orient(m.points[f.x], m.points[f.y], m.points[f.z], x) != CGAL::NEGATIVE)
+          return false;
+      return true;
+    };
+    double normal[3];
+    if(!unit_normal(Triple{p, q, u}, normal))
+      return false;
+    for(int sd = 0; sd < 2; ++sd)
+    {
+      const std::vector<Region_face>& faces = side[sd];
+      Index apex = no_index;
+      for(std::size_t k = 0; k < n && apex == no_index; ++k)
+      {
+        const Index r = ring[k];
+        bool sees = r != p && r != q;
+        for(const Region_face& f : faces)
+          if(sees && f.x != r && f.y != r && f.z != r)
+            sees = m_ws.orient(f.x, f.y, f.z, r) == CGAL::NEGATIVE;
+        if(sees)
+          apex = r;
+      }
+      if(apex == no_index)
+      {
+        std::vector<std::array<Index, 3>> tri;
+        for(const Region_face& f : faces)
+          tri.push_back({f.x, f.y, f.z});
+        Point_3 x;
+        bool found = kernel_point(m.points, tri, x) && sees_all(faces, x);
+        // Else by the middle of (u, w) or of (p, q), off the triangles, ever closer.
+        const double sign = m_ws.orient(p, q, u, ref[sd]) == CGAL::POSITIVE ? 1.0 : -1.0;
+        const double h0 = 0.25 * std::sqrt(std::min(squared_length(u, w), squared_length(p, q)));
+        for(int halving = 0; halving < 40 && !found; ++halving)
+          for(int mid = 0; mid < 2 && !found; ++mid)
+          {
+            const Point_3 &A = mid == 0 ? U : P, &B = mid == 0 ? W : Q;
+            const double h = sign * h0 / double(std::uint64_t(1) << halving);
+            x = Point_3((CGAL::to_double(A.x()) + CGAL::to_double(B.x())) / 2 + h * normal[0],
+                        (CGAL::to_double(A.y()) + CGAL::to_double(B.y())) / 2 + h * normal[1],
+                        (CGAL::to_double(A.z()) + CGAL::to_double(B.z())) / 2 + h * normal[2]);
+            found = sees_all(faces, x);
+          }
+        if(!found)
+          return take_back();
+        apex = m_ws.add_point(x);
+        ++added;
+      }
+      const std::vector<Cell> cone = Cavity_fill<GT>::cone(faces, apex);
+      fresh.insert(fresh.end(), cone.begin(), cone.end());
+    }
+    if(!m_ws.replace(cells, fresh))
+      return take_back();
+    ++m_ws.counts().cavities;
+    m_ws.counts().cavity_cells += cells.size();
+    m_ws.counts().steiner_points += added;
+    return true;
+  }
+
+private:
   /*!
    * Whether segment (a, b), a being a vertex of c, enters the closed cone of
    * c at a: b on no face's outer side, a's faces taken with b for their
