@@ -785,10 +785,27 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
   // Asked for, the step runs.
   o.eliminate_slivers_after_failed_recovery = true;
   const Mesh_result_3<> b = revised_delaunay_mesh_3(s, o, second, &ran);
-  EXPECT_NE(b.status, Mesh_status::success); // failed (the step stopped early) or cancelled
+  EXPECT_EQ(b.status, Mesh_status::cancelled); // the visitor stopped it there
   EXPECT_TRUE(second.reached());
   EXPECT_TRUE(ran.slivers_skipped.empty());
   EXPECT_EQ(ran.facets_still_missing, skipped.facets_still_missing);
+}
+
+// A run the visitor stops during the sliver step is cancelled, not a
+// success with the step half done.
+TEST(RevisedDelaunay, StoppedInTheSliverStepIsCancelled)
+{
+  struct Stop_in_slivers : Default_mesher_visitor
+  {
+    bool in_slivers = false;
+    void on_stage_begin(const char* stage) { in_slivers = in_slivers || std::string(stage) == "sliver elimination"; }
+    bool should_stop() const { return in_slivers; }
+  } visitor;
+  Revised_delaunay_options o;
+  o.granularity = 10;
+  const Mesh_result_3<> r = revised_delaunay_mesh_3(rd_test::sample_surface("sphere.off"), o, visitor);
+  EXPECT_TRUE(visitor.in_slivers);
+  EXPECT_EQ(r.status, Mesh_status::cancelled);
 }
 
 // A run that loses facets must say so: with the recovery off, the centroid

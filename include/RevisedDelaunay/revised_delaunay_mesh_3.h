@@ -695,6 +695,8 @@ private:
     tag_boundary();
     m_report.slivers_eliminated = true;
     dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);
+    if(sr.status == Mesh_status::cancelled)
+      return false; // the run is cancelled, not a success with a half-done step
 #else
     result.notices.push_back("slivers: eliminate_slivers_3.h is not available, step skipped");
 #endif
