@@ -417,6 +417,15 @@ double alive_volume(const internal::Working_mesh<Surface_kernel::Point_3>& m)
   return v;
 }
 
+// Records the stages of a run; stops it once the sliver step has begun.
+struct Stop_at_slivers : Default_mesher_visitor
+{
+  std::vector<std::string> stages;
+  void on_stage_begin(const char* stage) { stages.push_back(stage); }
+  bool should_stop() const { return !stages.empty() && stages.back() == "sliver elimination"; }
+  bool reached() const { return std::find(stages.begin(), stages.end(), "sliver elimination") != stages.end(); }
+};
+
 } // namespace
 
 TEST(BoundaryRecovery, AdjacencySelfCheckFindsBrokenLinksAndThirdCells)
@@ -758,15 +767,7 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
   }
   Surface_input_report input;
   s = prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies
-  // Records the stages; stops the run once the sliver step has begun (on
-  // this mesh the step takes seconds).
-  struct Stop_at_slivers : Default_mesher_visitor
-  {
-    std::vector<std::string> stages;
-    void on_stage_begin(const char* stage) { stages.push_back(stage); }
-    bool should_stop() const { return !stages.empty() && stages.back() == "sliver elimination"; }
-    bool reached() const { return std::find(stages.begin(), stages.end(), "sliver elimination") != stages.end(); }
-  } first, second;
+  Stop_at_slivers first, second; // on this mesh the step takes seconds
   Revised_delaunay_options o;
   o.granularity = 20;
   Revised_delaunay_report skipped, ran;
@@ -795,16 +796,11 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
 // success with the step half done.
 TEST(RevisedDelaunay, StoppedInTheSliverStepIsCancelled)
 {
-  struct Stop_in_slivers : Default_mesher_visitor
-  {
-    bool in_slivers = false;
-    void on_stage_begin(const char* stage) { in_slivers = in_slivers || std::string(stage) == "sliver elimination"; }
-    bool should_stop() const { return in_slivers; }
-  } visitor;
+  Stop_at_slivers visitor;
   Revised_delaunay_options o;
   o.granularity = 10;
   const Mesh_result_3<> r = revised_delaunay_mesh_3(rd_test::sample_surface("sphere.off"), o, visitor);
-  EXPECT_TRUE(visitor.in_slivers);
+  EXPECT_TRUE(visitor.reached());
   EXPECT_EQ(r.status, Mesh_status::cancelled);
 }
 

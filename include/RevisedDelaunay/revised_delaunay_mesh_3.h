@@ -663,13 +663,22 @@ private:
     m_report.below_10_after = m_report.below_10_before;
     if(!m_options.eliminate_slivers)
       return true;
-    // A facet the recovery could not make, or a lost surface vertex, fails
-    // the run (check_promise()): no sliver step can bring them back.
+    // A facet the recovery could not make, a lost surface vertex or an
+    // adjacency error fails the run (check_promise()): no sliver step can
+    // mend them.
     if(m_options.recover_boundary && !m_options.eliminate_slivers_after_failed_recovery &&
        (m_report.facets_still_missing > 0 || m_report.lost_remaining > 0 || m_report.adjacency_errors > 0))
     {
-      m_report.slivers_skipped = "the boundary recovery left " + std::to_string(m_report.facets_still_missing) +
-                                 " facets missing, so the run fails "
+      std::string why;
+      auto add = [&](std::size_t n, const char* what) {
+        if(n > 0)
+          why += (why.empty() ? "" : ", ") + std::to_string(n) + what;
+      };
+      add(m_report.facets_still_missing, " facets missing");
+      add(m_report.lost_remaining, " surface vertices lost");
+      add(m_report.adjacency_errors, " adjacency errors");
+      m_report.slivers_skipped = "the boundary recovery left " + why +
+                                 ", so the run fails "
                                  "(Revised_delaunay_options::eliminate_slivers_after_failed_recovery runs it anyway)";
       return true;
     }

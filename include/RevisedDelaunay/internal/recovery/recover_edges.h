@@ -220,21 +220,29 @@ public:
   bool fill_with(const std::vector<Index>& cavity, const Cell& t, const std::vector<Region_face>& faces)
   {
     // A cheap look before replace(), which builds its maps for each apex.
-    auto sees_all = [&](Index apex) {
-      for(const Region_face& f : faces)
-        if(f.x != apex && f.y != apex && f.z != apex && m_ws.orient(f.x, f.y, f.z, apex) != CGAL::NEGATIVE)
-          return false;
-      return true;
-    };
+    const auto& m = m_ws.mesh();
     std::vector<Index> vertices;
     for(const Region_face& f : faces)
       for(Index v : {f.x, f.y, f.z})
         if(std::find(vertices.begin(), vertices.end(), v) == vertices.end())
           vertices.push_back(v);
     for(Index v : vertices)
-      if(sees_all(v) && m_fill.replace_by_cone(cavity, faces, v, {t}))
+      if(sees(faces, m.points[v], v) && m_fill.replace_by_cone(cavity, faces, v, {t}))
         return true;
     return m_fill.cone_from_kernel_point(cavity, faces, {t});
+  }
+
+  // Whether x, vertex `self`'s point or a new point, is strictly on the
+  // inner side of every one of the outward `faces` it is not on: a cone
+  // from it over them is positive.
+  bool sees(const std::vector<Region_face>& faces, const Point_3& x, Index self = no_index) const
+  {
+    const auto& m = m_ws.mesh();
+    for(const Region_face& f : faces)
+      if(f.x != self && f.y != self && f.z != self &&
+         m_ws.orient(m.points[f.x], m.points[f.y], m.points[f.z], x) != CGAL::NEGATIVE)
+        return false;
+    return true;
   }
 
   /*!
@@ -578,12 +586,6 @@ public:
         m_ws.remove_last_point();
       return false;
     };
-    auto sees_all = [&](const std::vector<Region_face>& faces, const Point_3& x) {
-      for(const Region_face& f : faces)
-        if(m_ws.orient(m.points[f.x], m.points[f.y], m.points[f.z], x) != CGAL::NEGATIVE)
-          return false;
-      return true;
-    };
     double normal[3];
     if(!unit_normal(Triple{p, q, u}, normal))
       return false;
@@ -592,22 +594,15 @@ public:
       const std::vector<Region_face>& faces = side[sd];
       Index apex = no_index;
       for(std::size_t k = 0; k < n && apex == no_index; ++k)
-      {
-        const Index r = ring[k];
-        bool sees = r != p && r != q;
-        for(const Region_face& f : faces)
-          if(sees && f.x != r && f.y != r && f.z != r)
-            sees = m_ws.orient(f.x, f.y, f.z, r) == CGAL::NEGATIVE;
-        if(sees)
-          apex = r;
-      }
+        if(ring[k] != p && ring[k] != q && sees(faces, m.points[ring[k]], ring[k]))
+          apex = ring[k];
       if(apex == no_index)
       {
         std::vector<std::array<Index, 3>> tri;
         for(const Region_face& f : faces)
           tri.push_back({f.x, f.y, f.z});
         Point_3 x;
-        bool found = kernel_point(m.points, tri, x) && sees_all(faces, x);
+        bool found = kernel_point(m.points, tri, x) && sees(faces, x);
         // Else by the middle of (u, w) or of (p, q), off the triangles, ever closer.
         const double sign = m_ws.orient(p, q, u, ref[sd]) == CGAL::POSITIVE ? 1.0 : -1.0;
         const double h0 = 0.25 * std::sqrt(std::min(squared_length(u, w), squared_length(p, q)));
@@ -619,7 +614,7 @@ public:
             x = Point_3((CGAL::to_double(A.x()) + CGAL::to_double(B.x())) / 2 + h * normal[0],
                         (CGAL::to_double(A.y()) + CGAL::to_double(B.y())) / 2 + h * normal[1],
                         (CGAL::to_double(A.z()) + CGAL::to_double(B.z())) / 2 + h * normal[2]);
-            found = sees_all(faces, x);
+            found = sees(faces, x);
           }
         if(!found)
           return take_back();
