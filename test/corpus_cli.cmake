@@ -41,4 +41,12 @@ if(TARGET rd_corpus AND EXISTS ${RD_DATA_DIR}/meshes/femur.off)
             ${RD_DATA_DIR}/meshes/turbine.off ${RD_DATA_DIR}/meshes/oblong-shuffled.off ${RD_DATA_DIR}/meshes/anchor.off)
   set_tests_properties(corpus.cad_planar_fans PROPERTIES PASS_REGULAR_EXPRESSION "summary: 6 runs, 0 broke a promise"
                                                          TIMEOUT 900)
+  # A CAD copy whose recovery needs TetGen's point in a Schoenhardt
+  # polyhedron (session 17, recover_edges.h): joint scaled by 1e-3 failed
+  # before; every facet kept, at g = 20.
+  add_test(NAME corpus.cad_schoenhardt
+    COMMAND $<TARGET_FILE:rd_corpus> --quiet --granularity 20 --variants scale1e-3 --algorithms revised
+            ${RD_DATA_DIR}/meshes/joint.off)
+  set_tests_properties(corpus.cad_schoenhardt PROPERTIES PASS_REGULAR_EXPRESSION "summary: 1 runs, 0 broke a promise"
+                                                         TIMEOUT 900)
 endif()

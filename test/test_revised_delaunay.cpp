@@ -417,6 +417,32 @@ double alive_volume(const internal::Working_mesh<Surface_kernel::Point_3>& m)
   return v;
 }
 
+// The star of edge (u, w) with the given ring: cell k is (u, w, ring[k],
+// ring[k + 1]) or its mirror, whichever is positive (the same for all of
+// them); cells k and k + 1 share (u, w, ring[k + 1]), the other faces open.
+void make_edge_star(internal::Working_mesh<Surface_kernel::Point_3>& m, Index u, Index w,
+                    const std::vector<Index>& ring)
+{
+  const std::size_t n = ring.size();
+  const bool mirror = CGAL::orientation(m.points[u], m.points[w], m.points[ring[0]], m.points[ring[1]]) != CGAL::POSITIVE;
+  m.cells.clear();
+  for(std::size_t k = 0; k < n; ++k)
+  {
+    std::array<Index, 4> t{u, w, ring[k], ring[(k + 1) % n]};
+    if(mirror)
+      std::swap(t[0], t[1]);
+    m.cells.push_back(t);
+  }
+  m.neighbors.assign(n, {{no_index, no_index, no_index, no_index}});
+  for(std::size_t k = 0; k < n; ++k)
+  {
+    const std::size_t next = (k + 1) % n;
+    m.neighbors[k][std::size_t(m.index_of(Index(k), ring[k]))] = Index(next);
+    m.neighbors[next][std::size_t(m.index_of(Index(next), ring[(next + 1) % n]))] = Index(k);
+  }
+  m.alive.assign(n, 1);
+}
+
 // Records the stages of a run; stops it once the sliver step has begun.
 struct Stop_at_slivers : Default_mesher_visitor
 {
@@ -703,27 +729,10 @@ TEST(BoundaryRecovery, FlipInAPlaneMakesTheOtherDiagonal)
   const Index u = 0, w = 1, p = 2, q = 3, x1 = 4, x2 = 5, y = 6;
   m.points = {K::Point_3(-1, 0, 0),       K::Point_3(1, 0, 0),         K::Point_3(0, -1, 0), K::Point_3(0, 1, 0),
               K::Point_3(2, -0.22, 0.24), K::Point_3(-1.6, 0.09, 0.74), K::Point_3(0, 0, -1)};
-  // The star of u w, ring p x1 x2 q y, each cell (u, w, r_k, r_k+1) or its
-  // mirror, whichever is positive (the same for all of them).
-  const Index ring[5] = {p, x1, x2, q, y};
-  const bool mirror = CGAL::orientation(m.points[u], m.points[w], m.points[p], m.points[x1]) != CGAL::POSITIVE;
-  for(int k = 0; k < 5; ++k)
-  {
-    std::array<Index, 4> t{u, w, ring[k], ring[(k + 1) % 5]};
-    if(mirror)
-      std::swap(t[0], t[1]);
-    ASSERT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE) << k;
-    m.cells.push_back(t);
-  }
-  // Neighbours: cell k and k + 1 share (u, w, ring[k + 1]); the others are open.
-  m.neighbors.assign(5, {{no_index, no_index, no_index, no_index}});
-  for(int k = 0; k < 5; ++k)
-  {
-    const int next = (k + 1) % 5;
-    m.neighbors[std::size_t(k)][std::size_t(m.index_of(Index(k), ring[k]))] = Index(next);
-    m.neighbors[std::size_t(next)][std::size_t(m.index_of(Index(next), ring[(next + 1) % 5]))] = Index(k);
-  }
-  m.alive.assign(5, 1);
+  // The star of u w, ring p x1 x2 q y.
+  make_edge_star(m, u, w, {p, x1, x2, q, y});
+  for(const auto& t : m.cells)
+    ASSERT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE);
   ASSERT_EQ(internal::adjacency_errors(m), 0u);
   auto volume = [&]() { return alive_volume(m); };
   const double before = volume();
@@ -752,18 +761,84 @@ TEST(BoundaryRecovery, FlipInAPlaneMakesTheOtherDiagonal)
   EXPECT_NEAR(volume(), before, 1e-12 * before);
 }
 
+// TetGen's point in a Schönhardt polyhedron (recover_edges.h): the segment
+// a b leaves a through the star of u w, whose ring (a r1 r2 b q1 q2) holds
+// both ends, but the arc a r1 r2 b the segment passes is twisted, so no
+// ring triangulation with a b is valid (remove_edge() refuses). A free
+// point in that arc's kernel, beyond the segment, makes the ring a s b q1
+// q2, whose removal with a b is valid.
+TEST(BoundaryRecovery, SchoenhardtPointMakesTheEdge)
+{
+  using K = Surface_kernel;
+  internal::Working_mesh<K::Point_3> m;
+  const Index u = 0, w = 1, a = 2, r1 = 3, r2 = 4, b = 5, q1 = 6, q2 = 7;
+  m.points = {K::Point_3(0, 0, -1),         K::Point_3(0, 0, 1),           K::Point_3(0.65, -0.76, 0.52),
+              K::Point_3(1.46, -0.3, 0.49), K::Point_3(1.43, 0.24, -0.28), K::Point_3(0.38, 0.92, 0.36),
+              K::Point_3(-1.44, 0.5, 0.59), K::Point_3(-1.38, -0.54, 0.63)};
+  make_edge_star(m, u, w, {a, r1, r2, b, q1, q2});
+  for(const auto& t : m.cells)
+  {
+    ASSERT_EQ(t[0], u); // not mirrored: the ring turns positively around u w
+    ASSERT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE);
+  }
+  ASSERT_EQ(internal::adjacency_errors(m), 0u);
+  // The segment crosses the arc's inner faces (u, w, r1) and (u, w, r2).
+  const K::Segment_3 ab(m.points[a], m.points[b]);
+  ASSERT_TRUE(CGAL::do_intersect(ab, K::Triangle_3(m.points[u], m.points[w], m.points[r1])));
+  ASSERT_TRUE(CGAL::do_intersect(ab, K::Triangle_3(m.points[u], m.points[w], m.points[r2])));
+  const double before = alive_volume(m);
+  const internal::Face_set hard_faces;
+  const internal::Edge_set hard_edges;
+  std::vector<Index> kind = {0, 1, 2, 3, 4, 5, 6, 7}; // every vertex fixed
+  {
+    internal::Working_mesh<K::Point_3> copy = m;
+    std::vector<Index> kind_copy = kind;
+    internal::Recovery_workspace<K> other(copy, hard_faces, hard_edges, kind_copy, 0);
+    const std::array<Index, 2> want{a, b};
+    ASSERT_FALSE(other.remove_edge(u, w, &want)) << "the ring admits a b: not the case this test is about";
+  }
+  internal::Recovery_workspace<K> ws(m, hard_faces, hard_edges, kind, 0);
+  internal::Edge_recovery<K> edges(ws);
+  ASSERT_FALSE(ws.has_edge(a, b));
+  ASSERT_TRUE(edges.by_schoenhardt_point(a, b));
+  EXPECT_TRUE(ws.has_edge(a, b));
+  EXPECT_FALSE(ws.has_edge(u, w));
+  EXPECT_EQ(ws.counts().steiner_points, 1u);
+  ASSERT_EQ(m.points.size(), 9u);
+  EXPECT_TRUE(ws.has_face(a, b, 8)); // the ear a s b
+  // s is inside the arc's wedge, between the planes (u, w, a) and (u, w, b).
+  EXPECT_EQ(CGAL::orientation(m.points[u], m.points[w], m.points[a], m.points[8]), CGAL::POSITIVE);
+  EXPECT_EQ(CGAL::orientation(m.points[u], m.points[w], m.points[8], m.points[b]), CGAL::POSITIVE);
+  for(Index c = 0; c < m.cells.size(); ++c)
+    if(m.alive[c])
+    {
+      const auto& t = m.cells[c];
+      EXPECT_EQ(CGAL::orientation(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]), CGAL::POSITIVE);
+    }
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+  EXPECT_NEAR(alive_volume(m), before, 1e-12 * before);
+}
+
 // A run whose boundary recovery leaves a facet missing fails whatever the
 // sliver step does, so the step is skipped and the report says why, unless
 // the caller asks for it (rd_mesh --allow-missing-facets). The input is
-// joint.off scaled by 1e-3 (rd_corpus's scale1e-3 copy), one of the CAD
-// copies the recovery does not finish yet (doc/corpus.md).
+// anchor.off rotated as rd_corpus's rotate1 copy (its rotation(1), to 17
+// digits, so the same bits), one of the CAD copies the recovery does not
+// finish yet (doc/corpus.md).
 TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
 {
-  Surface_mesh_3 s = rd_test::sample_surface("joint.off");
+  Surface_mesh_3 s = rd_test::sample_surface("anchor.off");
+  const double r[3][3] = {{-0.22618093187698474, -0.95265981452521387, 0.20317840398045178},
+                          {-0.56098024826145898, -0.043127223640922363, -0.82670502819417857},
+                          {0.79633117929399844, -0.30096398517066913, -0.52466878362869895}};
   for(auto v : s.vertices())
   {
     const auto& p = s.point(v);
-    s.point(v) = Surface_mesh_3::Point(1e-3 * p.x(), 1e-3 * p.y(), 1e-3 * p.z());
+    const double x[3] = {p.x(), p.y(), p.z()};
+    double y[3];
+    for(int i = 0; i < 3; ++i)
+      y[i] = r[i][0] * x[0] + r[i][1] * x[1] + r[i][2] * x[2];
+    s.point(v) = Surface_mesh_3::Point(y[0], y[1], y[2]);
   }
   Surface_input_report input;
   s = prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies

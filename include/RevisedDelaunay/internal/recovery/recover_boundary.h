@@ -147,6 +147,8 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
       {
         if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
           ++report.edges_recovered_by_flips;
+        else if(edges.by_schoenhardt_point(e[0], e[1]))
+          ++report.edges_recovered_with_steiner;
         else if(edges.by_cavity(e[0], e[1], &surface[edge_facets.at(edge_key(e[0], e[1]))[0]]))
           ++report.edges_recovered_by_cavities;
       }

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -215,6 +216,48 @@ public:
     return false;
   }
 
+  /*!
+   * TetGen's point in a Schönhardt polyhedron (Si 2015, its segment
+   * recovery's first Steiner point): the segment (a, b) leaves a (or b)
+   * through the star of one edge (u, w) whose ring holds both a and b, and
+   * no triangulation of that ring with the diagonal (a, b) is valid. Let
+   * p, q be a and b in ring order around the arc the segment passes. The
+   * arc's cells become a cone from a free point s of their kernel that
+   * also makes (u, p, s, q) and (w, p, q, s) positive; the ring of (u, w)
+   * then reads p, s, q, and removing (u, w) with the diagonal (p, q) makes
+   * the edge, with the ear (p, s, q) and a triangulation of the rest of the
+   * ring. The two extra conditions put s beyond the segment, seen from
+   * (u, w), so the kernel may be empty: the exact LP finds a deep point of
+   * it or says there is none. Then the other arc is tried the same way (its
+   * cone's ear closes the ring the long way round). The second step can
+   * fail (the rest of the ring); the first is then undone. No point is
+   * ever on the surface.
+   */
+  bool by_schoenhardt_point(Index a, Index b)
+  {
+    const auto& m = m_ws.mesh();
+    for(int side = 0; side < 2; ++side)
+    {
+      const Index from = side ? b : a, to = side ? a : b;
+      const Segment_crossing x = first_crossing(from, to);
+      if(x.kind == Segment_crossing::exists)
+        return true;
+      std::vector<std::array<Index, 2>> edges;
+      if(x.kind == Segment_crossing::through_edge)
+        edges.push_back({x.u, x.w});
+      else if(x.kind == Segment_crossing::through_face)
+      {
+        const auto& c = m.cells[x.cell];
+        for(int k = 1; k < 4; ++k)
+          edges.push_back({c[(x.face + k) & 3], c[(x.face + k % 3 + 1) & 3]});
+      }
+      for(const auto& e : edges)
+        if(schoenhardt_point_at(e[0], e[1], a, b))
+          return true;
+    }
+    return false;
+  }
+
   // `cavity` replaced by `t` and a cone over `faces` (outward), from one of
   // their vertices that sees the others, else from a kernel point.
   bool fill_with(const std::vector<Index>& cavity, const Cell& t, const std::vector<Region_face>& faces)
@@ -354,7 +397,135 @@ public:
     std::sort(out.begin(), out.end());
   }
 
+  /// Largest arc by_schoenhardt_point() re-fills (the twisted arcs it is
+  /// for have a few cells; a longer one is left to the cavities).
+  static constexpr int max_arc = 12;
+
 private:
+  /*!
+   * The sample deepest inside the outward `planes` (their inner sides),
+   * among points off the segment (a, b): at 1/10 to 9/10 of it, pushed
+   * away from the line (u, w) or towards it and beyond, by 1/20 to 2
+   * times their distance to it. TetGen samples the segment too; the exact
+   * LP of kernel_point() took minutes on these thin, nearly empty
+   * polyhedra (rotated CAD copies), so doubles choose and exact
+   * predicates check. False if no sample is strictly inside all planes.
+   */
+  bool deepest_sample(const std::vector<std::array<Index, 3>>& planes, Index a, Index b, Index u, Index w,
+                      Point_3& out) const
+  {
+    const auto& m = m_ws.mesh();
+    auto xyz = [&](Index v) {
+      const Point_3& P = m.points[v];
+      return std::array<double, 3>{CGAL::to_double(P.x()), CGAL::to_double(P.y()), CGAL::to_double(P.z())};
+    };
+    struct Plane
+    {
+      double n[3], d;
+    };
+    std::vector<Plane> hs;
+    for(const auto& f : planes)
+    {
+      const auto p0 = xyz(f[0]), p1 = xyz(f[1]), p2 = xyz(f[2]);
+      const double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+      const double e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+      Plane h{{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, 0};
+      const double len = std::sqrt(h.n[0] * h.n[0] + h.n[1] * h.n[1] + h.n[2] * h.n[2]);
+      if(!(len > 0))
+        return false;
+      for(double& c : h.n)
+        c /= len;
+      h.d = h.n[0] * p0[0] + h.n[1] * p0[1] + h.n[2] * p0[2];
+      hs.push_back(h);
+    }
+    const auto A = xyz(a), B = xyz(b), U = xyz(u), W = xyz(w);
+    const double uw[3] = {W[0] - U[0], W[1] - U[1], W[2] - U[2]};
+    const double luw = uw[0] * uw[0] + uw[1] * uw[1] + uw[2] * uw[2];
+    double best = 0, at[3] = {0, 0, 0};
+    for(int i = 1; i < 10; ++i)
+    {
+      const double t = i / 10.0;
+      const double P[3] = {A[0] + t * (B[0] - A[0]), A[1] + t * (B[1] - A[1]), A[2] + t * (B[2] - A[2])};
+      const double s = ((P[0] - U[0]) * uw[0] + (P[1] - U[1]) * uw[1] + (P[2] - U[2]) * uw[2]) / luw;
+      const double off[3] = {P[0] - U[0] - s * uw[0], P[1] - U[1] - s * uw[1], P[2] - U[2] - s * uw[2]};
+      for(double lambda : {0.05, 0.1, 0.2, 0.4, 0.8, -0.5, -1.0, -1.5, -2.0})
+      {
+        const double x[3] = {P[0] + lambda * off[0], P[1] + lambda * off[1], P[2] + lambda * off[2]};
+        double depth = std::numeric_limits<double>::infinity();
+        for(const Plane& h : hs) // inner side: below the outward plane
+          depth = std::min(depth, h.d - (h.n[0] * x[0] + h.n[1] * x[1] + h.n[2] * x[2]));
+        if(depth > best)
+          best = depth, std::copy(x, x + 3, at);
+      }
+    }
+    if(!(best > 0))
+      return false;
+    out = Point_3(at[0], at[1], at[2]);
+    return true;
+  }
+
+  // by_schoenhardt_point() at the crossed edge (u, w).
+  bool schoenhardt_point_at(Index u, Index w, Index a, Index b)
+  {
+    if(m_ws.is_hard_edge(u, w))
+      return false;
+    std::vector<Index> cells, ring;
+    if(!m_ws.edge_ring(u, w, cells, ring))
+      return false;
+    const int n = int(ring.size());
+    const int ia = int(std::find(ring.begin(), ring.end(), a) - ring.begin());
+    const int ib = int(std::find(ring.begin(), ring.end(), b) - ring.begin());
+    if(ia == n || ib == n)
+      return false;
+    const auto& m = m_ws.mesh();
+    // The arc the segment passes first (TetGen's), then the other one.
+    const bool passes_first = m_ws.orient(u, w, a, b) == CGAL::POSITIVE;
+    for(int attempt = 0; attempt < 2; ++attempt)
+    {
+      const bool dir = (attempt == 0) != passes_first;
+      const int i = dir ? ib : ia, len = ((dir ? ia : ib) - i + n) % n;
+      const Index p = ring[i], q = ring[(i + len) % n];
+      if(len < 2 || len > max_arc)
+        continue; // p, q adjacent (then (a, b) is an edge), or a long arc (see max_arc)
+      std::vector<Index> arc;
+      std::vector<Cell> old;
+      for(int k = 0; k < len; ++k)
+      {
+        arc.push_back(cells[(i + k) % n]);
+        old.push_back(m.cells[arc.back()]);
+      }
+      std::vector<Region_face> faces;
+      m_fill.boundary(arc, faces);
+      std::vector<std::array<Index, 3>> planes;
+      for(const Region_face& f : faces)
+        planes.push_back({f.x, f.y, f.z});
+      planes.push_back({u, p, q});
+      planes.push_back({w, q, p});
+      Point_3 x;
+      if(!deepest_sample(planes, a, b, u, w, x) || !sees(faces, x) ||
+         m_ws.orient(m.points[u], m.points[p], m.points[q], x) != CGAL::NEGATIVE ||
+         m_ws.orient(m.points[w], m.points[q], m.points[p], x) != CGAL::NEGATIVE)
+        continue;
+      const Index sv = m_ws.add_point(x);
+      std::vector<Index> slots;
+      if(!m_ws.replace(arc, Cavity_fill<GT>::cone(faces, sv), nullptr, &slots))
+      {
+        m_ws.remove_last_point();
+        continue;
+      }
+      const std::array<Index, 2> want{a, b};
+      if(m_ws.remove_edge(u, w, &want))
+      {
+        ++m_ws.counts().steiner_points;
+        return true;
+      }
+      if(!m_ws.replace(slots, old))
+        return false; // cannot happen: the old cells tile the cone's region
+      m_ws.remove_last_point();
+    }
+    return false;
+  }
+
   double squared_length(Index a, Index b) const
   {
     const auto& m = m_ws.mesh();
