@@ -227,11 +227,11 @@ public:
    * then reads p, s, q, and removing (u, w) with the diagonal (p, q) makes
    * the edge, with the ear (p, s, q) and a triangulation of the rest of the
    * ring. The two extra conditions put s beyond the segment, seen from
-   * (u, w), so the kernel may be empty: the exact LP finds a deep point of
-   * it or says there is none. Then the other arc is tried the same way (its
-   * cone's ear closes the ring the long way round). The second step can
-   * fail (the rest of the ring); the first is then undone. No point is
-   * ever on the surface.
+   * (u, w), so that polyhedron may be empty: s is the deepest of samples
+   * by the segment (deepest_sample()), checked by exact predicates. Then
+   * the other arc is tried the same way (its cone's ear closes the ring
+   * the long way round). The second step can fail (the rest of the ring);
+   * the first is then undone. No point is ever on the surface.
    */
   bool by_schoenhardt_point(Index a, Index b)
   {
@@ -520,7 +520,7 @@ private:
         return true;
       }
       if(!m_ws.replace(slots, old))
-        return false; // cannot happen: the old cells tile the cone's region
+        return false; // not expected (the old cells tile the cone's region); the cone is valid anyway
       m_ws.remove_last_point();
     }
     return false;
