@@ -426,15 +426,10 @@ private:
     std::vector<Plane> hs;
     for(const auto& f : planes)
     {
-      const auto p0 = xyz(f[0]), p1 = xyz(f[1]), p2 = xyz(f[2]);
-      const double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-      const double e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-      Plane h{{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, 0};
-      const double len = std::sqrt(h.n[0] * h.n[0] + h.n[1] * h.n[1] + h.n[2] * h.n[2]);
-      if(!(len > 0))
+      Plane h;
+      if(!unit_normal(f, h.n))
         return false;
-      for(double& c : h.n)
-        c /= len;
+      const auto p0 = xyz(f[0]);
       h.d = h.n[0] * p0[0] + h.n[1] * p0[1] + h.n[2] * p0[2];
       hs.push_back(h);
     }
