@@ -68,7 +68,6 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
       hard_edges.insert(edge_key(t[k], t[(k + 1) % 3]));
   Recovery_workspace<GT> ws(m, hard_faces, hard_edges, kind, corners);
   Edge_recovery<GT> edges(ws);
-  edges.allow_reflex_trials(false); // reflex_flips() below turns them on
   Facet_recovery<GT> faces(ws);
   std::vector<char> busy;
   faces.busy_vertices = &busy;
@@ -136,12 +135,6 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
         if(!it.second)
           it.first->second[1] = f;
       }
-    auto reflex_flips = [&](Index a, Index b) {
-      edges.allow_reflex_trials(true);
-      const bool made = edges.by_flips(a, b, flip_budget(a, b));
-      edges.allow_reflex_trials(false);
-      return made;
-    };
     std::unordered_map<std::uint64_t, int> attempts;
     if(first)
       report.edges_missing = missing_edges().size();
@@ -152,15 +145,10 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
       ++report.rounds;
       for(const auto& e : missing_edges())
       {
-        // The flips, then the Schönhardt point, then the flips again with
-        // the reflex-edge trials (recover_edges.h), which change more:
-        // where the cheaper moves make the edge, the mesh stays theirs.
         if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
           ++report.edges_recovered_by_flips;
         else if(edges.by_schoenhardt_point(e[0], e[1]))
           ++report.edges_recovered_with_steiner;
-        else if(reflex_flips(e[0], e[1]))
-          ++report.edges_recovered_by_flips;
         else if(edges.by_cavity(e[0], e[1], &surface[edge_facets.at(edge_key(e[0], e[1]))[0]]))
           ++report.edges_recovered_by_cavities;
       }
