@@ -49,4 +49,12 @@ if(TARGET rd_corpus AND EXISTS ${RD_DATA_DIR}/meshes/femur.off)
             ${RD_DATA_DIR}/meshes/joint.off)
   set_tests_properties(corpus.cad_schoenhardt PROPERTIES PASS_REGULAR_EXPRESSION "summary: 1 runs, 0 broke a promise"
                                                          TIMEOUT 900)
+  # CAD copies whose recovery needs a reflex edge of a blocking face removed
+  # after its ring is shrunk, undone when it does not help (session 18,
+  # recover_edges.h): each of these failed before; every facet kept, at g = 20.
+  add_test(NAME corpus.cad_flipnm
+    COMMAND $<TARGET_FILE:rd_corpus> --quiet --granularity 20 --variants rotate1 --algorithms revised
+            ${RD_DATA_DIR}/meshes/oblong.off ${RD_DATA_DIR}/meshes/rotor_small.off ${RD_DATA_DIR}/meshes/turbine.off)
+  set_tests_properties(corpus.cad_flipnm PROPERTIES PASS_REGULAR_EXPRESSION "summary: 3 runs, 0 broke a promise"
+                                                    TIMEOUT 900)
 endif()

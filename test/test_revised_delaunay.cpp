@@ -12,12 +12,15 @@
 
 #include <gtest/gtest.h>
 
+#include <CGAL/convex_hull_3.h>
+
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
 #endif
 
 #include <algorithm>
 #include <filesystem>
+#include <random>
 #include <string>
 
 using namespace RevisedDelaunay;
@@ -819,6 +822,122 @@ TEST(BoundaryRecovery, SchoenhardtPointMakesTheEdge)
   EXPECT_NEAR(alive_volume(m), before, 1e-12 * before);
 }
 
+// kernel_point() (kernel_point.h): the centre of the largest ball inside
+// the faces' inner half-spaces, by either solver, checked here exactly.
+class KernelPoint : public ::testing::TestWithParam<internal::Kernel_solver>
+{
+};
+
+TEST_P(KernelPoint, IsTheDeepestPoint)
+{
+  const internal::Kernel_solver solver = GetParam();
+  using P = Surface_kernel::Point_3;
+  // The cube [0, 2]^3, outward triangles: the ball of radius 1 at (1, 1, 1).
+  std::vector<P> cube;
+  for(int k = 0; k < 8; ++k)
+    cube.push_back(P(2 * (k & 1), (k & 2), (k & 4) / 2));
+  const std::vector<std::array<Index, 3>> faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for(const auto& f : faces) // outward: the centre is on the inner side
+    ASSERT_EQ(CGAL::orientation(cube[f[0]], cube[f[1]], cube[f[2]], P(1, 1, 1)), CGAL::NEGATIVE);
+  P p;
+  ASSERT_TRUE(internal::kernel_point(cube, faces, p, solver));
+  EXPECT_NEAR(p.x(), 1, 1e-12);
+  EXPECT_NEAR(p.y(), 1, 1e-12);
+  EXPECT_NEAR(p.z(), 1, 1e-12);
+  // Two faces turned over (x <= 0 and x >= 2 inside): the kernel is empty.
+  std::vector<std::array<Index, 3>> turned = faces;
+  for(int k : {8, 9, 10, 11})
+    std::swap(turned[std::size_t(k)][0], turned[std::size_t(k)][1]);
+  EXPECT_FALSE(internal::kernel_point(cube, turned, p, solver));
+  // The hull of 300 points on the unit sphere: a point strictly inside
+  // every face (exact), at least 0.8 from each face's plane (the hull's
+  // inscribed ball is nearly the unit ball).
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal(0, 1);
+  std::vector<P> sphere;
+  for(int k = 0; k < 300; ++k)
+  {
+    const double x = normal(rng), y = normal(rng), z = normal(rng), r = std::sqrt(x * x + y * y + z * z);
+    sphere.push_back(P(x / r, y / r, z / r));
+  }
+  Surface_mesh_3 hull;
+  CGAL::convex_hull_3(sphere.begin(), sphere.end(), hull);
+  std::vector<P> points;
+  std::vector<std::array<Index, 3>> hull_faces;
+  for(auto v : hull.vertices())
+    points.push_back(hull.point(v));
+  for(auto f : hull.faces())
+  {
+    std::array<Index, 3> t;
+    int k = 0;
+    for(auto v : CGAL::vertices_around_face(hull.halfedge(f), hull))
+      t[std::size_t(k++)] = Index(v.idx());
+    hull_faces.push_back(t);
+  }
+  ASSERT_TRUE(internal::kernel_point(points, hull_faces, p, solver));
+  for(const auto& f : hull_faces)
+  {
+    EXPECT_EQ(CGAL::orientation(points[f[0]], points[f[1]], points[f[2]], p), CGAL::NEGATIVE);
+    const Surface_kernel::Plane_3 h(points[f[0]], points[f[1]], points[f[2]]);
+    EXPECT_GT(std::sqrt(CGAL::squared_distance(h, p)), 0.8);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BoundaryRecovery, KernelPoint,
+                         ::testing::Values(internal::Kernel_solver::exact, internal::Kernel_solver::bounded));
+
+// A trial (recovery_workspace.h) that is undone leaves the cells as they
+// were: the same vertex tuples, conforming, the edge back, the counts too.
+TEST(BoundaryRecovery, UndoneTrialRestoresTheCells)
+{
+  using K = Surface_kernel;
+  internal::Working_mesh<K::Point_3> m;
+  const Index u = 0, w = 1;
+  m.points = {K::Point_3(0, 0, -1), K::Point_3(0, 0, 1)};
+  for(int k = 0; k < 6; ++k)
+    m.points.push_back(K::Point_3(std::cos(k * CGAL_PI / 3), std::sin(k * CGAL_PI / 3), 0.1 * (k % 2)));
+  make_edge_star(m, u, w, {2, 3, 4, 5, 6, 7});
+  ASSERT_EQ(internal::adjacency_errors(m), 0u);
+  auto tuples = [&]() {
+    std::vector<std::array<Index, 4>> out;
+    for(Index c = 0; c < m.cells.size(); ++c)
+      if(m.alive[c])
+        out.push_back(m.cells[c]);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto before = tuples();
+  const double volume = alive_volume(m);
+  const internal::Face_set hard_faces;
+  const internal::Edge_set hard_edges;
+  std::vector<Index> kind = {0, 1, 2, 3, 4, 5, 6, 7};
+  internal::Recovery_workspace<K> ws(m, hard_faces, hard_edges, kind, 0);
+  ws.begin_trial();
+  ASSERT_TRUE(ws.remove_edge(u, w));
+  ASSERT_FALSE(ws.has_edge(u, w));
+  // Then a 2-3 flip of some inner face, to undo two changes in turn.
+  bool flipped = false;
+  for(Index c = 0; c < m.cells.size() && !flipped; ++c)
+    for(int i = 0; i < 4 && !flipped && m.alive[c]; ++i)
+      flipped = ws.flip23(c, i);
+  EXPECT_TRUE(flipped);
+  EXPECT_NE(tuples(), before);
+  EXPECT_TRUE(ws.undo_trial());
+  EXPECT_EQ(tuples(), before);
+  EXPECT_TRUE(ws.has_edge(u, w));
+  EXPECT_EQ(ws.counts().edge_removals, 0u);
+  EXPECT_EQ(ws.counts().flips23, 0u);
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+  EXPECT_NEAR(alive_volume(m), volume, 1e-12 * volume);
+  // A kept trial stays.
+  ws.begin_trial();
+  ASSERT_TRUE(ws.remove_edge(u, w));
+  ws.keep_trial();
+  EXPECT_FALSE(ws.has_edge(u, w));
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+}
+
 // A run whose boundary recovery leaves a facet missing fails whatever the
 // sliver step does, so the step is skipped and the report says why, unless
 // the caller asks for it (rd_mesh --allow-missing-facets). The input is
@@ -851,6 +970,9 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
     GTEST_SKIP() << "the recovery now keeps every facet of this copy: give this test another failing input";
   EXPECT_EQ(a.status, Mesh_status::failed);
   EXPECT_FALSE(a.missing_facets.empty());
+  // Both recovery passes ran (recover_boundary.h); the one kept has the fewer left.
+  EXPECT_GT(skipped.first_pass_missing, 0u);
+  EXPECT_LE(skipped.facets_still_missing, skipped.first_pass_missing);
   EXPECT_FALSE(first.reached());
   EXPECT_FALSE(skipped.slivers_eliminated);
   EXPECT_NE(skipped.slivers_skipped.find("facets missing"), std::string::npos) << skipped.slivers_skipped;

@@ -138,6 +138,11 @@ struct Revised_delaunay_report
   std::size_t patches_refilled = 0;       ///< cavities re-filled (around edges and facet patches)
   std::size_t outer_regions_left_empty = 0; ///< outer sides of patches left empty (the cut drops them)
   std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
+  /// Facets the recovery's first pass left, 0 if none (then no second pass
+  /// ran); whether the second pass, from the same start, was kept
+  /// (internal/recovery/recover_boundary.h).
+  std::size_t first_pass_missing = 0;
+  bool second_pass_kept = false;
   bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
   // §3.9
   bool slivers_eliminated = false;
@@ -177,6 +182,9 @@ struct Revised_delaunay_report
                 " free Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " cavities re-filled (" +
                 s(outer_regions_left_empty) + " outer sides left empty), " + s(recovery_rounds) + " rounds, " +
                 s(adjacency_errors) + " adjacency errors" +
+                (first_pass_missing ? "; the first pass left " + s(first_pass_missing) + " facets, the second pass " +
+                                          (second_pass_kept ? "was kept" : "did no better")
+                                    : std::string()) +
                 (surface_points_put ? ", " + s(surface_points_put) + " points put on the surface and " +
                                           s(surface_points_left) + " of them left on it"
                                     : std::string()));
@@ -510,6 +518,8 @@ private:
     m_report.patches_refilled = br.counts.cavities;
     m_report.outer_regions_left_empty = br.counts.outer_regions_left_empty;
     m_report.points_dropped_recovery = br.counts.free_points_dropped;
+    m_report.first_pass_missing = br.first_pass_missing;
+    m_report.second_pass_kept = br.second_pass_kept;
     // Facets whose vertices were lost are missing too.
     std::vector<Index> out;
     for(Index k : left)

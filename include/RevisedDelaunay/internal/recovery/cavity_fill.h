@@ -1,17 +1,15 @@
 // Re-filling a cavity of the working mesh: the cells of a region are
 // replaced by a cone from a point that sees every boundary face of the
 // region, a vertex of it or a free point of its kernel (a Steiner point,
-// found by an exact linear program). A cone from a point that sees every
-// face is a valid tetrahedralization of a star-shaped region.
+// kernel_point.h). A cone from a point that sees every face is a valid
+// tetrahedralization of a star-shaped region.
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_CAVITY_FILL_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_CAVITY_FILL_H
 
 #include <RevisedDelaunay/delaunay_3.h>
+#include <RevisedDelaunay/internal/recovery/kernel_point.h>
 #include <RevisedDelaunay/internal/recovery/recovery_workspace.h>
 
-#include <CGAL/Gmpzf.h>
-#include <CGAL/QP_functions.h>
-#include <CGAL/QP_models.h>
 
 #include <algorithm>
 #include <array>
@@ -32,69 +30,6 @@ struct Region_face
   Index across;
   Index cell = no_index;
 };
-
-/*!
- * A point deep in the kernel of the polyhedron bounded by the outward faces
- * (the centre of the largest ball inside all their inner half-spaces, by
- * CGAL's exact LP solver on the rounded planes). False if the kernel is
- * empty or too thin to hold a ball of a billionth of the region's size.
- */
-template <class Point_3, class Faces>
-bool kernel_point(const std::vector<Point_3>& points, const Faces& faces, Point_3& p)
-{
-  CGAL::Quadratic_program<double> lp(CGAL::SMALLER, false, 0, false, 0);
-  int row = 0;
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for(const auto& f : faces)
-  {
-    double P[3][3];
-    const Index v[3] = {f[0], f[1], f[2]};
-    for(int j = 0; j < 3; ++j)
-    {
-      const Point_3& q = points[v[j]];
-      P[j][0] = CGAL::to_double(q.x());
-      P[j][1] = CGAL::to_double(q.y());
-      P[j][2] = CGAL::to_double(q.z());
-      for(int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], P[j][k]);
-        hi[k] = std::max(hi[k], P[j][k]);
-      }
-    }
-    const double u[3] = {P[1][0] - P[0][0], P[1][1] - P[0][1], P[1][2] - P[0][2]};
-    const double w[3] = {P[2][0] - P[0][0], P[2][1] - P[0][1], P[2][2] - P[0][2]};
-    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if(!(len > 0))
-      continue;
-    for(int k = 0; k < 3; ++k)
-      lp.set_a(k, row, n[k] / len);
-    lp.set_a(3, row, 1.0);
-    lp.set_b(row, (n[0] * P[0][0] + n[1] * P[0][1] + n[2] * P[0][2]) / len);
-    ++row;
-  }
-  if(row == 0)
-    return false;
-  const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  for(int k = 0; k < 3; ++k)
-  {
-    lp.set_l(k, true, lo[k]);
-    lp.set_u(k, true, hi[k]);
-  }
-  lp.set_u(3, true, scale);
-  lp.set_c(3, -1.0);
-  const CGAL::Quadratic_program_solution<CGAL::Gmpzf> s = CGAL::solve_linear_program(lp, CGAL::Gmpzf());
-  if(!s.is_optimal())
-    return false;
-  double x[4];
-  int k = 0;
-  for(auto it = s.variable_values_begin(); it != s.variable_values_end() && k < 4; ++it, ++k)
-    x[k] = CGAL::to_double(*it);
-  if(k < 4 || !(x[3] > 1e-9 * scale))
-    return false;
-  p = Point_3(x[0], x[1], x[2]);
-  return true;
-}
 
 template <class GT>
 class Cavity_fill
@@ -375,7 +310,7 @@ public:
     for(const Region_face& f : faces)
       tri.push_back({f.x, f.y, f.z});
     Point_3 p;
-    if(!kernel_point(m_ws.mesh().points, tri, p))
+    if(!kernel_point(m_ws.mesh().points, tri, p, m_ws.kernel_solver()))
       return false;
     const Index s = m_ws.add_point(p);
     if(!replace_by_cone(region, faces, s, extra))

@@ -40,26 +40,25 @@ struct Boundary_recovery_report
   std::size_t split_passes = 0;        ///< passes that put points on the surface
   std::size_t surface_points = 0;      ///< points put on the surface, all taken off again ...
   std::size_t surface_points_left = 0; ///< ... but these, when a facet stays missing
+  std::size_t first_pass_missing = 0;  ///< facets the first pass left (0: no second pass)
+  std::size_t second_pass_missing = 0; ///< ... and the second, when the first was kept
+  bool second_pass_kept = false;       ///< the second pass's mesh is the one returned
   Recovery_counts counts;
 };
 
-/*!
- * Makes every facet of `facets` (outward vertex triples of core vertices)
- * a face of `m`, the tetrahedralization of the bounding cube. `kind[v]` is
- * the surface vertex of core vertex v or `no_index`; the first `corners`
- * vertices are the cube's. Free Steiner points are appended to `m.points`
- * (and `kind`). Returns the indices (into `facets`) of the facets still
- * missing: none on a clean surface in every case tried.
- *
- * Limits: each flip search stops after a number of flips proportional to
- * the cells the edge or facet crosses, and the Steiner points are at most
- * 16 per missing facet plus 64; both only stop work on input the checks
- * should have refused (a recovery that makes no progress stops at once).
- */
+/// What a recovery pass may do beyond the first pass's moves.
+struct Recovery_plan
+{
+  bool reflex_trials = false; ///< remove reflex edges of blocking faces by undoable trials (recover_edges.h)
+  Kernel_solver kernel_solver = Kernel_solver::exact; ///< the Steiner points' kernel program (kernel_point.h)
+};
+
+/// One recovery from the mesh as it is, by `plan`: recover_boundary() below.
 template <class GT, class Point_3>
-std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
-                                    const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
-                                    Boundary_recovery_report& report, bool surface_points = false)
+std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
+                                         const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
+                                         Boundary_recovery_report& report, bool surface_points,
+                                         const Recovery_plan& plan)
 {
   report = Boundary_recovery_report();
   Edge_set hard_edges;
@@ -67,7 +66,9 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
     for(int k = 0; k < 3; ++k)
       hard_edges.insert(edge_key(t[k], t[(k + 1) % 3]));
   Recovery_workspace<GT> ws(m, hard_faces, hard_edges, kind, corners);
+  ws.set_kernel_solver(plan.kernel_solver);
   Edge_recovery<GT> edges(ws);
+  edges.allow_reflex_trials(false); // reflex_flips() below turns them on
   Facet_recovery<GT> faces(ws);
   std::vector<char> busy;
   faces.busy_vertices = &busy;
@@ -135,6 +136,14 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
         if(!it.second)
           it.first->second[1] = f;
       }
+    auto reflex_flips = [&](Index a, Index b) {
+      if(!plan.reflex_trials)
+        return false;
+      edges.allow_reflex_trials(true);
+      const bool made = edges.by_flips(a, b, flip_budget(a, b));
+      edges.allow_reflex_trials(false);
+      return made;
+    };
     std::unordered_map<std::uint64_t, int> attempts;
     if(first)
       report.edges_missing = missing_edges().size();
@@ -145,10 +154,16 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
       ++report.rounds;
       for(const auto& e : missing_edges())
       {
+        // The flips, then the Schönhardt point, then (second pass) the
+        // flips again with the reflex-edge trials (recover_edges.h), which
+        // change more: where the cheaper moves make the edge, the mesh
+        // stays theirs.
         if(edges.by_flips(e[0], e[1], flip_budget(e[0], e[1])))
           ++report.edges_recovered_by_flips;
         else if(edges.by_schoenhardt_point(e[0], e[1]))
           ++report.edges_recovered_with_steiner;
+        else if(reflex_flips(e[0], e[1]))
+          ++report.edges_recovered_by_flips;
         else if(edges.by_cavity(e[0], e[1], &surface[edge_facets.at(edge_key(e[0], e[1]))[0]]))
           ++report.edges_recovered_by_cavities;
       }
@@ -333,6 +348,64 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   }
   report.facets_still_missing = missing.size();
   report.counts = ws.counts();
+  return missing;
+}
+
+/*!
+ * Makes every facet of `facets` (outward vertex triples of core vertices)
+ * a face of `m`, the tetrahedralization of the bounding cube. `kind[v]` is
+ * the surface vertex of core vertex v or `no_index`; the first `corners`
+ * vertices are the cube's. Free Steiner points are appended to `m.points`
+ * (and `kind`). Returns the indices (into `facets`) of the facets still
+ * missing.
+ *
+ * Two passes from the same start. The first uses the flips, the
+ * Schönhardt point, the cavities and the free Steiner points, with the
+ * exact kernel program. Only if it leaves a facet missing, the second
+ * starts again from the mesh as it was given, adding the reflex-edge
+ * trials and the bounded kernel solver; the pass with fewer facets
+ * missing is kept (the first on a tie). Neither pass is complete, and
+ * their failures are nearly disjoint: of the 40 CAD copies at g = 20 the
+ * first alone fails 16, the two 5 (doc/boundary_recovery.md, "Two
+ * passes"). A mesh the first pass recovers is bit for bit what it alone
+ * gives.
+ *
+ * Limits: each flip search stops after a number of flips proportional to
+ * the cells the edge or facet crosses, and the Steiner points are at most
+ * 16 per missing facet plus 64; both only stop work on input the checks
+ * should have refused (a recovery that makes no progress stops at once).
+ */
+template <class GT, class Point_3>
+std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
+                                    const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
+                                    Boundary_recovery_report& report, bool surface_points = false)
+{
+  const Working_mesh<Point_3> start = m;
+  const std::vector<Index> start_kind = kind;
+  std::vector<Index> missing =
+      recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, surface_points, Recovery_plan());
+  if(missing.empty())
+    return missing;
+  Working_mesh<Point_3> first = std::move(m);
+  std::vector<Index> first_kind = std::move(kind);
+  const Boundary_recovery_report first_report = report;
+  m = start;
+  kind = start_kind;
+  Recovery_plan second;
+  second.reflex_trials = true;
+  second.kernel_solver = Kernel_solver::bounded;
+  std::vector<Index> again = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, surface_points, second);
+  if(again.size() < missing.size())
+  {
+    report.first_pass_missing = missing.size();
+    report.second_pass_kept = true;
+    return again;
+  }
+  m = std::move(first);
+  kind = std::move(first_kind);
+  report = first_report;
+  report.first_pass_missing = missing.size();
+  report.second_pass_missing = again.size();
   return missing;
 }
 

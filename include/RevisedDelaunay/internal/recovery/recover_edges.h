@@ -120,7 +120,7 @@ public:
         if(x.kind == Segment_crossing::through_vertex || x.kind == Segment_crossing::none)
           return false; // a vertex on the segment: not a clean surface
         if(x.kind == Segment_crossing::through_face)
-          progress = m_ws.flip23(x.cell, x.face) || unblock_face(x.cell, x.face, s);
+          progress = m_ws.flip23(x.cell, x.face) || unblock_face(x.cell, x.face, s, t);
         else
           progress = remove_crossed_edge(x.u, x.w, s, t);
       }
@@ -589,13 +589,17 @@ public:
     return no_index;
   }
 
+  /// Whether unblock_face() may remove a reflex edge by a trial (on by default).
+  void allow_reflex_trials(bool on) { m_reflex_trials = on; }
+
 private:
   /*!
    * The 2-3 flip of face `i` of cell `c` (holding `s`) failed: an edge of
    * the face is reflex. Removing that edge so that the two apexes of the
-   * face get joined is the flip that unblocks it (TetGen's n-to-m flips).
+   * face get joined is the flip that unblocks it (TetGen's n-to-m flips);
+   * else the reflex edge is removed any way that helps segment (s, t).
    */
-  bool unblock_face(Index c, int i, Index s)
+  bool unblock_face(Index c, int i, Index s, Index t = no_index)
   {
     const auto& m = m_ws.mesh();
     const Index d = m.neighbors[c][i];
@@ -610,6 +614,116 @@ private:
     for(int k = 0; k < 3; ++k)
       if(m_ws.remove_edge(f[k], f[(k + 1) % 3], &want))
         return true;
+    // A reflex edge of the face (s and the apex p on either side of its
+    // plane with the face's third vertex) must go: by any valid removal,
+    // after shrinking its ring if need be (TetGen's flipnm). The flips are
+    // a trial, kept only if the edge goes and, given the segment's other
+    // end t, fewer cells then meet the segment; else they are undone
+    // (TetGen's unflip), so that a failed or useless attempt leaves the
+    // mesh as it was (keeping them lost kept CAD copies:
+    // doc/boundary_recovery.md, "Two passes").
+    if(!m_reflex_trials)
+      return false;
+    std::size_t before = 0;
+    if(t != no_index)
+    {
+      std::vector<Index> cavity;
+      segment_cavity(s, t, cavity);
+      before = cavity.size();
+    }
+    for(int k = 0; k < 3; ++k)
+    {
+      const Index x = f[k], y = f[(k + 1) % 3], z = f[(k + 2) % 3];
+      if(m_ws.orient(x, y, s, p) == m_ws.orient(x, y, s, z))
+        continue;
+      m_ws.begin_trial();
+      std::size_t budget = shrink_budget;
+      bool kept = remove_by_shrinking(x, y, link_levels, budget);
+      if(kept && t != no_index)
+      {
+        std::vector<Index> cavity;
+        segment_cavity(s, t, cavity);
+        kept = cavity.size() < before;
+      }
+      if(kept)
+      {
+        m_ws.keep_trial();
+        return true;
+      }
+      m_ws.undo_trial();
+    }
+    return false;
+  }
+
+  /// Removes (v, r) so that the diagonal's ends get joined: with it, or as
+  /// the 3-2 flip when they are all the ring there is.
+  bool remove_taking_out(Index v, Index r, const std::array<Index, 2>& diagonal)
+  {
+    std::vector<Index> cells, ring;
+    if(!m_ws.edge_ring(v, r, cells, ring))
+      return false;
+    return ring.size() == 3 ? m_ws.remove_edge(v, r) : m_ws.remove_edge(v, r, &diagonal);
+  }
+
+  /// Link levels of the ring shrinking, and the edge removals one trial may try.
+  static constexpr int link_levels = 4;
+  static constexpr std::size_t shrink_budget = 256;
+
+  /// Removes edge (x, y), taking vertices out of its ring first while no
+  /// removal is valid.
+  bool remove_by_shrinking(Index x, Index y, int levels, std::size_t& budget)
+  {
+    while(budget > 0)
+    {
+      --budget;
+      if(m_ws.remove_edge(x, y))
+        return true;
+      if(levels == 0 || !shrink_ring(x, y, levels, budget))
+        return false;
+    }
+    return false;
+  }
+
+  /*!
+   * Takes one vertex r out of the ring of (x, y): by the 2-3 flip of the
+   * face (x, y, r), or else by removing (y, r) or (x, r) with the diagonal
+   * (e, d) of r's ring neighbours (so that x, or y, is an ear and the ring
+   * of (x, y) gets e and d adjacent), itself shrunk one level down if need be.
+   */
+  bool shrink_ring(Index x, Index y, int levels, std::size_t& budget)
+  {
+    if(m_ws.is_hard_edge(x, y))
+      return false;
+    std::vector<Index> cells, ring;
+    if(!m_ws.edge_ring(x, y, cells, ring) || ring.size() <= 3)
+      return false;
+    const auto& m = m_ws.mesh();
+    const std::size_t n = ring.size();
+    for(std::size_t k = 0; k < n && budget > 0; ++k)
+    {
+      // cells[k] is (x, y, ring[k], ring[k+1]); its face opposite ring[k+1] is (x, y, ring[k]).
+      const Index c = cells[k];
+      const int i = m.index_of(c, ring[(k + 1) % n]);
+      if(m_ws.flip23(c, i))
+        return true;
+    }
+    for(std::size_t k = 0; k < n && budget > 0; ++k)
+    {
+      const Index r = ring[k], e = ring[(k + n - 1) % n], d = ring[(k + 1) % n];
+      const std::array<Index, 2> diagonal{e, d};
+      for(Index axis : {y, x})
+      {
+        if(budget == 0)
+          break;
+        --budget;
+        if(m_ws.is_hard_edge(axis, r))
+          continue;
+        if(remove_taking_out(axis, r, diagonal))
+          return true;
+        if(levels > 1 && shrink_ring(axis, r, levels - 1, budget) && remove_taking_out(axis, r, diagonal))
+          return true;
+      }
+    }
     return false;
   }
 
@@ -768,7 +882,7 @@ public:
         for(const Region_face& f : faces)
           tri.push_back({f.x, f.y, f.z});
         Point_3 x;
-        bool found = kernel_point(m.points, tri, x) && sees(faces, x);
+        bool found = kernel_point(m.points, tri, x, m_ws.kernel_solver()) && sees(faces, x);
         // Else by the middle of (u, w) or of (p, q), off the triangles, ever closer.
         const double sign = m_ws.orient(p, q, u, ref[sd]) == CGAL::POSITIVE ? 1.0 : -1.0;
         const double h0 = 0.25 * std::sqrt(std::min(squared_length(u, w), squared_length(p, q)));
@@ -881,6 +995,7 @@ private:
 
   Recovery_workspace<GT>& m_ws;
   Cavity_fill<GT> m_fill;
+  bool m_reflex_trials = true;
 };
 
 } // namespace internal

@@ -604,7 +604,7 @@ private:
         return true;
       }
     Point_3 p;
-    if(!kernel_point(m.points, region, p) || !sees_all(p, no_index))
+    if(!kernel_point(m.points, region, p, m_ws.kernel_solver()) || !sees_all(p, no_index))
       return false;
     cone(static_cast<Index>(m.points.size() + added.size()));
     added.push_back(p);

@@ -13,6 +13,7 @@
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVERY_WORKSPACE_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVERY_WORKSPACE_H
 
+#include <RevisedDelaunay/internal/recovery/kernel_point.h>
 #include <RevisedDelaunay/internal/recovery/working_mesh.h>
 #include <RevisedDelaunay/internal/visit_marks.h>
 
@@ -105,6 +106,10 @@ public:
   }
   Recovery_counts& counts() { return m_counts; }
   const Recovery_counts& counts() const { return m_counts; }
+
+  /// The solver of the Steiner points' kernel program (kernel_point.h).
+  Kernel_solver kernel_solver() const { return m_kernel_solver; }
+  void set_kernel_solver(Kernel_solver solver) { m_kernel_solver = solver; }
   Index vertex_cell(Index v) const { return m_vcell[v]; }
 
   CGAL::Orientation orient(const Point_3& p, const Point_3& q, const Point_3& r, const Point_3& s) const
@@ -380,6 +385,14 @@ public:
           if(m_hard_edges->count(edge_key(v, m_.cells[c][j])) && !kept_edges.count(edge_key(v, m_.cells[c][j])))
             return false;
       }
+    if(m_journal_on)
+    {
+      Change change;
+      change.fresh = fresh;
+      for(Index c : old)
+        change.old.push_back(m_.cells[c]);
+      m_journal.push_back(std::move(change));
+    }
     commit(old, fresh, outer, slots);
     std::sort(dropped.begin(), dropped.end());
     dropped.erase(std::unique(dropped.begin(), dropped.end()), dropped.end());
@@ -387,6 +400,62 @@ public:
       m_vcell[v] = no_index;
     m_counts.free_points_dropped += dropped.size();
     return true;
+  }
+
+  /*!
+   * A trial: the changes from `begin_trial()` on are kept by `keep_trial()`
+   * or undone, newest first, by `undo_trial()` (TetGen's unflip: flips that
+   * prepare an edge removal that then fails would only scramble the mesh).
+   * No point is added or removed in a trial; trials do not nest.
+   */
+  void begin_trial()
+  {
+    m_journal.clear();
+    m_journal_on = true;
+    m_trial_counts = m_counts;
+  }
+  void keep_trial()
+  {
+    m_journal_on = false;
+    m_journal.clear();
+  }
+  /// False if a change could not be undone (the mesh is then valid, with
+  /// the changes after it undone and the rest kept).
+  bool undo_trial()
+  {
+    m_journal_on = false;
+    bool all = true;
+    std::vector<Index> slots;
+    for(std::size_t k = m_journal.size(); k-- > 0 && all;)
+    {
+      const Change& change = m_journal[k];
+      slots.clear();
+      for(const Cell& t : change.fresh)
+      {
+        const Index c = cell_of(t);
+        if(c == no_index)
+        {
+          all = false;
+          break;
+        }
+        slots.push_back(c);
+      }
+      all = all && replace(slots, change.old);
+    }
+    m_journal.clear();
+    if(all)
+      m_counts = m_trial_counts;
+    return all;
+  }
+
+  /// The alive cell with exactly the vertex tuple t, or `no_index`.
+  Index cell_of(const Cell& t)
+  {
+    star(t[0], m_tmp);
+    for(Index c : m_tmp)
+      if(m_.cells[c] == t)
+        return c;
+    return no_index;
   }
 
   /// 2-3 flip of face i of cell c (refused on a hard face or a reflex edge).
@@ -669,6 +738,14 @@ private:
   Visit_marks m_cell_stamp;
   std::vector<Index> m_tmp, m_ring_cells, m_ring;
   Recovery_counts m_counts;
+  struct Change
+  {
+    std::vector<Cell> old, fresh;
+  };
+  std::vector<Change> m_journal;
+  bool m_journal_on = false;
+  Recovery_counts m_trial_counts;
+  Kernel_solver m_kernel_solver = Kernel_solver::exact;
 };
 
 } // namespace internal
