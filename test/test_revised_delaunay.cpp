@@ -614,7 +614,8 @@ TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
   EXPECT_EQ(internal::missing_facets(m, repeated), (std::vector<Index>{0, 2, 4}));
 
   // With face 0 1 2 a surface facet the two cells are two pieces: the seeded
-  // one is outside whatever its test says, the other takes its test.
+  // one is outside whatever its test says, and the other, across the facet,
+  // inside whatever its test says (the parity).
   const std::unordered_set<internal::Triple, internal::Triple_hash> surface = {facets[0]};
   for(const bool test_says_inside : {true, false})
   {
@@ -623,11 +624,21 @@ TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
         m, surface, std::vector<char>{0, 1}, [&](Index) { return test_says_inside; },
         [](Index) { return 1.0; }, 64, components, tested, disagreements);
     EXPECT_EQ(components, 2u);
-    EXPECT_EQ(inside, (std::vector<char>{char(test_says_inside), 0}));
+    EXPECT_EQ(inside, (std::vector<char>{1, 0}));
     EXPECT_EQ(tested, 2u);
-    // The seeded piece is sampled for the count only: a test saying inside
-    // there disagrees.
-    EXPECT_EQ(disagreements, test_says_inside ? 1u : 0u);
+    // Both pieces are sampled for the count: one of them disagrees.
+    EXPECT_EQ(disagreements, 1u);
+  }
+  // Both pieces seeded: the parity contradicts itself (the facet has the
+  // outside on both sides), so each piece takes the vote, seeded ones
+  // staying outside.
+  {
+    std::size_t components = 0, tested = 0, disagreements = 0;
+    const std::vector<char> inside = internal::classify_cells(
+        m, surface, std::vector<char>{1, 1}, [](Index) { return true; }, [](Index) { return 1.0; }, 64,
+        components, tested, disagreements);
+    EXPECT_EQ(inside, (std::vector<char>{0, 0}));
+    EXPECT_EQ(disagreements, 2u);
   }
   // One unseeded piece of two cells that the test splits: the volume decides,
   // and one sample (every other cell) sees only the first cell.

@@ -172,17 +172,21 @@ std::size_t adjacency_errors(const Working_mesh<Point_3>& m)
 
 /*!
  * Labels the cells inside or outside. Cells connected across faces that are
- * not surface facets form components; a component touching a cell flagged
- * in `outside_seed` (the bounding cube's corners) is outside, the others take
- * the side of the centroid test's volume-weighted majority over at most
- * `samples` of their cells, evenly spread (the outside pieces are sampled
- * too, for the count of disagreements). When every surface facet is a
- * face, the components are exactly the pieces the surface bounds, so the
- * boundary of the inside cells is the surface facet for facet, and a few
- * samples decide a component as well as all its cells would.
- * `centroid_inside(c)` is the paper's test on cell `c`, `volume(c)` its
- * volume; `tested` counts the cells tested, `disagreements` those among them
- * whose label differs from their test.
+ * not surface facets form components. When every surface facet is a face
+ * of a closed, embedded surface, the components are exactly the pieces the
+ * surface bounds, and crossing a facet changes sides: a component touching
+ * a cell flagged in `outside_seed` (the bounding cube's corners) is
+ * outside, and the others get their side from it by that parity, exactly,
+ * whatever the centroid test says of cells near the surface. Only where
+ * the parity contradicts itself (two components on one side of a facet: a
+ * facet set that is not such a surface) or does not reach (a piece
+ * walled off by outer sides left empty), a component takes the side of the
+ * centroid test's volume-weighted majority over at most `samples` of its
+ * cells, evenly spread, a seeded one staying outside. Every component is
+ * sampled, for the count of disagreements. `centroid_inside(c)` is the
+ * paper's test on cell `c`, `volume(c)` its volume; `tested` counts the
+ * cells tested, `disagreements` those among them whose label differs from
+ * their test.
  */
 template <class Point_3, class Centroid_test, class Volume>
 std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
@@ -193,12 +197,15 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
 {
   const std::size_t n = m.cells.size();
   std::vector<Index> comp(n, no_index);
-  std::vector<char> inside(n, 0);
   std::vector<Index> stack, members;
+  std::vector<char> seeded, voted_in;
+  // Pairs of components across a surface facet.
+  std::vector<std::array<Index, 2>> across;
   components = 0;
   tested = 0;
   disagreements = 0;
   samples = std::max<std::size_t>(samples, 1);
+  std::vector<std::array<std::size_t, 2>> said; // per component: samples saying in, out
   for(Index s = 0; s < n; ++s)
   {
     if(!m.alive[s] || comp[s] != no_index)
@@ -236,14 +243,57 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
       (in ? vin : vout) += volume(members[k]);
       ++(in ? said_in : said_out);
     }
-    // A piece reaching the bounding cube is outside whatever the test says;
-    // its samples still count, so that a leak into it shows in the report.
-    const char in = (!seeded_outside && vin > vout) ? 1 : 0;
-    for(Index c : members)
-      inside[c] = in;
-    tested += said_in + said_out;
-    disagreements += in ? said_out : said_in;
+    seeded.push_back(seeded_outside ? 1 : 0);
+    voted_in.push_back((!seeded_outside && vin > vout) ? 1 : 0);
+    said.push_back({said_in, said_out});
   }
+  for(Index c = 0; c < n; ++c)
+    if(m.alive[c])
+      for(int i = 0; i < 4; ++i)
+      {
+        const Index nb = m.neighbors[c][i];
+        if(nb != no_index && nb > c && comp[nb] != comp[c] && surface_faces.count(m.face(c, i)))
+          across.push_back({comp[c], comp[nb]});
+      }
+  // The parity, from the seeded components (breadth first over `across`).
+  std::vector<std::vector<Index>> next(components);
+  for(const auto& e : across)
+  {
+    next[e[0]].push_back(e[1]);
+    next[e[1]].push_back(e[0]);
+  }
+  std::vector<signed char> side(components, -1);
+  std::vector<Index> queue;
+  for(Index k = 0; k < components; ++k)
+    if(seeded[k])
+    {
+      side[k] = 0;
+      queue.push_back(k);
+    }
+  bool consistent = true;
+  for(std::size_t q = 0; q < queue.size() && consistent; ++q)
+    for(Index k : next[queue[q]])
+    {
+      const signed char want = static_cast<signed char>(1 - side[queue[q]]);
+      if(side[k] < 0)
+      {
+        side[k] = want;
+        queue.push_back(k);
+      }
+      else if(side[k] != want)
+        consistent = false;
+    }
+  std::vector<char> label(components);
+  for(Index k = 0; k < components; ++k)
+  {
+    label[k] = consistent && side[k] >= 0 ? char(side[k]) : voted_in[k];
+    tested += said[k][0] + said[k][1];
+    disagreements += label[k] ? said[k][1] : said[k][0];
+  }
+  std::vector<char> inside(n, 0);
+  for(Index c = 0; c < n; ++c)
+    if(m.alive[c])
+      inside[c] = label[comp[c]];
   return inside;
 }
 
