@@ -2,14 +2,17 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per test_*.cpp (one translation unit each: CGAL compiles
-# slowly). Release optimisation with assertions on (-UNDEBUG after -DNDEBUG).
+# slowly). Release optimisation with assertions on (-UNDEBUG after -DNDEBUG),
+# at -O2 rather than the build type's -O3: the same code checked, and a test
+# unit compiles in 125 s instead of 152 s (test_revised_delaunay, session 19),
+# which the suite's 20-minute budget needs; the tools the tests run stay -O3.
 file(GLOB RD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   set_property(GLOBAL APPEND PROPERTY RD_CHECK_TARGETS ${name})
   target_link_libraries(${name} PRIVATE RevisedDelaunay::RevisedDelaunay GTest::gtest GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${RD_WARNINGS} -UNDEBUG)
+  target_compile_options(${name} PRIVATE ${RD_WARNINGS} -UNDEBUG -O2)
   target_compile_definitions(${name} PRIVATE
     RD_DATA_DIR="${RD_DATA_DIR}"
     RD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -21,4 +24,21 @@ endforeach()
 file(GLOB RD_TEST_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${RD_TEST_SCRIPTS})
   include(${f})
+endforeach()
+
+# A fresh build has no timing data, so ctest would start these, the longest,
+# in declaration order, after the unit tests, and finish on one of them with
+# the other core idle. Their cost (seconds, measured in session 19) makes
+# ctest start them first.
+set(RD_TEST_COSTS corpus.tiny 98 corpus.round 74 corpus.cad 57 corpus.small 41 corpus.cad_flat_quads 25
+                  corpus.cad_planar_fans 18 cli.rd_simulate.revised_pushes_come_back 15 corpus.cad_flipnm 14)
+list(LENGTH RD_TEST_COSTS rd_n)
+math(EXPR rd_last "${rd_n} - 1")
+foreach(i RANGE 0 ${rd_last} 2)
+  math(EXPR j "${i} + 1")
+  list(GET RD_TEST_COSTS ${i} rd_test)
+  list(GET RD_TEST_COSTS ${j} rd_cost)
+  if(TEST ${rd_test})
+    set_tests_properties(${rd_test} PROPERTIES COST ${rd_cost})
+  endif()
 endforeach()
