@@ -41,7 +41,6 @@ struct Boundary_recovery_report
   std::size_t surface_points = 0;      ///< points put on the surface, all taken off again ...
   std::size_t surface_points_left = 0; ///< ... but these, when a facet stays missing
   std::size_t first_pass_missing = 0;  ///< facets the first pass left (0: no second pass)
-  std::size_t second_pass_missing = 0; ///< ... and the second, when the first was kept
   bool second_pass_kept = false;       ///< the second pass's mesh is the one returned
   Recovery_counts counts;
 };
@@ -67,8 +66,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
       hard_edges.insert(edge_key(t[k], t[(k + 1) % 3]));
   Recovery_workspace<GT> ws(m, hard_faces, hard_edges, kind, corners);
   ws.set_kernel_solver(plan.kernel_solver);
-  Edge_recovery<GT> edges(ws);
-  edges.allow_reflex_trials(false); // reflex_flips() below turns them on
+  Edge_recovery<GT> edges(ws); // its reflex-edge trials off: reflex_flips() below turns them on
   Facet_recovery<GT> faces(ws);
   std::vector<char> busy;
   faces.busy_vertices = &busy;
@@ -380,8 +378,8 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
                                     const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
                                     Boundary_recovery_report& report, bool surface_points = false)
 {
-  const Working_mesh<Point_3> start = m;
-  const std::vector<Index> start_kind = kind;
+  Working_mesh<Point_3> start = m;
+  std::vector<Index> start_kind = kind;
   std::vector<Index> missing =
       recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, surface_points, Recovery_plan());
   if(missing.empty())
@@ -389,8 +387,8 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   Working_mesh<Point_3> first = std::move(m);
   std::vector<Index> first_kind = std::move(kind);
   const Boundary_recovery_report first_report = report;
-  m = start;
-  kind = start_kind;
+  m = std::move(start);
+  kind = std::move(start_kind);
   Recovery_plan second;
   second.reflex_trials = true;
   second.kernel_solver = Kernel_solver::bounded;
@@ -405,7 +403,6 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   kind = std::move(first_kind);
   report = first_report;
   report.first_pass_missing = missing.size();
-  report.second_pass_missing = again.size();
   return missing;
 }
 

@@ -589,7 +589,7 @@ public:
     return no_index;
   }
 
-  /// Whether unblock_face() may remove a reflex edge by a trial (on by default).
+  /// Whether unblock_face() may remove a reflex edge by a trial (off by default).
   void allow_reflex_trials(bool on) { m_reflex_trials = on; }
 
 private:
@@ -995,7 +995,7 @@ private:
 
   Recovery_workspace<GT>& m_ws;
   Cavity_fill<GT> m_fill;
-  bool m_reflex_trials = true;
+  bool m_reflex_trials = false;
 };
 
 } // namespace internal

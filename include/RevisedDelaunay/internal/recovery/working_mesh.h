@@ -198,36 +198,44 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
   const std::size_t n = m.cells.size();
   std::vector<Index> comp(n, no_index);
   std::vector<Index> stack, members;
-  std::vector<char> seeded, voted_in;
-  // Pairs of components across a surface facet.
+  struct Piece
+  {
+    bool seeded = false;   // touches the bounding cube
+    char voted_in = 0;     // the centroid test's majority
+    std::size_t said_in = 0, said_out = 0;
+  };
+  std::vector<Piece> pieces;
+  // Cells across a surface facet, found by the fill: each such facet
+  // between two pieces once (from the piece filled first).
   std::vector<std::array<Index, 2>> across;
-  components = 0;
   tested = 0;
   disagreements = 0;
   samples = std::max<std::size_t>(samples, 1);
-  std::vector<std::array<std::size_t, 2>> said; // per component: samples saying in, out
   for(Index s = 0; s < n; ++s)
   {
     if(!m.alive[s] || comp[s] != no_index)
       continue;
-    const Index id = static_cast<Index>(components++);
+    const Index id = static_cast<Index>(pieces.size());
+    Piece piece;
     members.clear();
     stack.assign(1, s);
     comp[s] = id;
-    bool seeded_outside = false;
     while(!stack.empty())
     {
       const Index c = stack.back();
       stack.pop_back();
       members.push_back(c);
-      seeded_outside = seeded_outside || outside_seed[c];
+      piece.seeded = piece.seeded || outside_seed[c];
       for(int i = 0; i < 4; ++i)
       {
         const Index nb = m.neighbors[c][i];
         if(nb == no_index || comp[nb] != no_index)
           continue;
         if(surface_faces.count(m.face(c, i)))
+        {
+          across.push_back({c, nb});
           continue;
+        }
         comp[nb] = id;
         stack.push_back(nb);
       }
@@ -236,36 +244,29 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
     std::sort(members.begin(), members.end());
     const std::size_t step = (members.size() + samples - 1) / samples;
     double vin = 0, vout = 0;
-    std::size_t said_in = 0, said_out = 0;
     for(std::size_t k = 0; k < members.size(); k += step)
     {
       const bool in = centroid_inside(members[k]);
       (in ? vin : vout) += volume(members[k]);
-      ++(in ? said_in : said_out);
+      ++(in ? piece.said_in : piece.said_out);
     }
-    seeded.push_back(seeded_outside ? 1 : 0);
-    voted_in.push_back((!seeded_outside && vin > vout) ? 1 : 0);
-    said.push_back({said_in, said_out});
+    piece.voted_in = (!piece.seeded && vin > vout) ? 1 : 0;
+    pieces.push_back(piece);
   }
-  for(Index c = 0; c < n; ++c)
-    if(m.alive[c])
-      for(int i = 0; i < 4; ++i)
-      {
-        const Index nb = m.neighbors[c][i];
-        if(nb != no_index && nb > c && comp[nb] != comp[c] && surface_faces.count(m.face(c, i)))
-          across.push_back({comp[c], comp[nb]});
-      }
-  // The parity, from the seeded components (breadth first over `across`).
+  components = pieces.size();
+  // The parity, from the seeded pieces (breadth first over `across`; a
+  // facet with one piece on both sides says nothing).
   std::vector<std::vector<Index>> next(components);
   for(const auto& e : across)
-  {
-    next[e[0]].push_back(e[1]);
-    next[e[1]].push_back(e[0]);
-  }
+    if(comp[e[0]] != comp[e[1]])
+    {
+      next[comp[e[0]]].push_back(comp[e[1]]);
+      next[comp[e[1]]].push_back(comp[e[0]]);
+    }
   std::vector<signed char> side(components, -1);
   std::vector<Index> queue;
   for(Index k = 0; k < components; ++k)
-    if(seeded[k])
+    if(pieces[k].seeded)
     {
       side[k] = 0;
       queue.push_back(k);
@@ -286,9 +287,9 @@ std::vector<char> classify_cells(const Working_mesh<Point_3>& m,
   std::vector<char> label(components);
   for(Index k = 0; k < components; ++k)
   {
-    label[k] = consistent && side[k] >= 0 ? char(side[k]) : voted_in[k];
-    tested += said[k][0] + said[k][1];
-    disagreements += label[k] ? said[k][1] : said[k][0];
+    label[k] = consistent && side[k] >= 0 ? char(side[k]) : pieces[k].voted_in;
+    tested += pieces[k].said_in + pieces[k].said_out;
+    disagreements += label[k] ? pieces[k].said_out : pieces[k].said_in;
   }
   std::vector<char> inside(n, 0);
   for(Index c = 0; c < n; ++c)
