@@ -4,7 +4,8 @@ include(GoogleTest)
 # One executable per test_*.cpp (one translation unit each: CGAL compiles
 # slowly). Release optimisation with assertions on (-UNDEBUG after -DNDEBUG),
 # at -O2 rather than the build type's -O3: the same code checked, and a test
-# unit compiles in 125 s instead of 152 s (test_revised_delaunay, session 19),
+# unit compiles in 125 s instead of 152 s (test_revised_delaunay, session 19:
+# its flags.make compile line with -O2, then -O3, both at once on 2 cores),
 # which the suite's 20-minute budget needs; the tools the tests run stay -O3.
 file(GLOB RD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RD_TEST_SOURCES})
