@@ -1,3 +1,10 @@
+# The tools' meshers and input check, compiled once (cli_meshers.h,
+# cli_read_surface.h): three units, so that the revised mesher's 12 policy
+# combinations compile beside the rest.
+add_library(rd_cli STATIC cli/mesh_revised.cpp cli/measure_and_mesh.cpp cli/read_surface.cpp)
+target_link_libraries(rd_cli PUBLIC RevisedDelaunay::RevisedDelaunay)
+target_compile_options(rd_cli PRIVATE ${RD_WARNINGS})
+
 # Command-line tools and CGAL-style snippets; each .cpp is one executable.
 file(GLOB RD_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${RD_EXAMPLE_SOURCES})
@@ -9,9 +16,16 @@ foreach(src ${RD_EXAMPLE_SOURCES})
   target_compile_definitions(${name} PRIVATE RD_DATA_DIR="${RD_DATA_DIR}")
 endforeach()
 # The snippets that show the design (a policy, a kernel, an oracle of the
-# user's) are not timed by anything: -O2 compiles them faster (test/CMakeLists.txt).
+# user's) are not timed by anything: -O1 compiles them faster (rd_counting_policy
+# in 83 s instead of 114 s at -O2, session 20); each runs once in ctest.
 foreach(name rd_counting_policy rd_exact_kernel rd_implicit_oracle)
-  target_compile_options(${name} PRIVATE -O2)
+  target_compile_options(${name} PRIVATE -O1)
+endforeach()
+# The false positive rd_exact_kernel.cpp's pragma names (CGAL's Epic_converter):
+# at -O1 GCC reports it from code inlined where the pragma does not reach.
+target_compile_options(rd_exact_kernel PRIVATE -Wno-maybe-uninitialized)
+foreach(name rd_mesh rd_compare rd_corpus rd_segment rd_simulate rd_robustness rd_counting_policy rd_exact_kernel)
+  target_link_libraries(${name} PRIVATE rd_cli)
 endforeach()
 if(TARGET RevisedDelaunay::NIfTI)
   target_link_libraries(rd_mesh PRIVATE RevisedDelaunay::NIfTI)

@@ -4,6 +4,7 @@
 // See `rd_compare --help`.
 #include "baselines.h"
 #include "cli_common.h"
+#include "cli_meshers.h"
 #include "cli_report.h"
 #include "cli_simulation.h"
 
@@ -133,10 +134,9 @@ struct Column
 
 // The quality report, then the simulation fitness with rd_simulate's
 // defaults (no condition number: it needs a factorization per mesher).
-template <class GT>
-void measure(Column& col, const Tetrahedral_mesh_3<GT>& mesh, const Surface_mesh_3& surface, const Options& o)
+void measure(Column& col, const Tetrahedral_mesh_3<>& mesh, const Surface_mesh_3& surface, const Options& o)
 {
-  col.quality = compute_quality_3(mesh, &surface);
+  col.quality = rd_cli::quality(mesh, &surface);
   col.has_report = true;
   if(!col.quality.validity.is_valid())
     col.status = "invalid: " + cli::describe_invalid(col.quality.validity);
@@ -149,7 +149,9 @@ void measure(Column& col, const Tetrahedral_mesh_3<GT>& mesh, const Surface_mesh
     Simulation_fitness_options so;
     so.unit = o.unit;
     so.condition_number = false;
-    col.fitness = compute_simulation_fitness_3(mesh, Soft_tissue_material(), so);
+    rd_cli::Stderr_progress_visitor quiet; // the figures' stages are not shown
+    quiet.quiet = true;
+    col.fitness = rd_cli::fitness(mesh, Soft_tissue_material(), so, quiet);
     col.has_fitness = true;
   }
   catch(const std::exception& e)
@@ -173,17 +175,17 @@ Column run_own(const std::string& name, const Surface_mesh_3& surface, const Opt
     {
       Space_disassembling_options so;
       so.granularity = o.granularity;
-      result = space_disassembling_mesh_3(surface, so, visitor);
+      result = rd_cli::mesh_space(surface, so, visitor);
     }
     else if(name == "revised")
     {
       Revised_delaunay_options ro;
       ro.granularity = o.granularity;
       ro.seed = unsigned(o.seed);
-      result = revised_delaunay_mesh_3(surface, ro, visitor);
+      result = rd_cli::mesh_revised(surface, ro, cli::Policy_choice(), visitor);
     }
     else
-      result = traditional_delaunay_mesh_3(surface, Traditional_delaunay_options(), visitor);
+      result = rd_cli::mesh_traditional(surface, Traditional_delaunay_options(), visitor);
     col.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if(result.status == Mesh_status::cancelled)
     {
@@ -415,7 +417,7 @@ int main(int argc, char** argv)
     try
     {
       progress(input + ": reading");
-      const Surface_mesh_3 surface = read_surface(input);
+      const Surface_mesh_3 surface = rd_cli::read_surface(input);
       const double h = granularity_spacing(surface, o.granularity);
       std::vector<Column> columns;
       for(const char* name : {"space", "revised", "traditional"})

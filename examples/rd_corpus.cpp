@@ -5,6 +5,7 @@
 // mesh. Prints one line per run and a summary; exits 1 if any run broke a
 // promise. See `rd_corpus --help`.
 #include "cli_common.h"
+#include "cli_meshers.h"
 #include "cli_report.h"
 
 #include <RevisedDelaunay/compute_quality_3.h>
@@ -97,7 +98,7 @@ Surface_mesh_3 make_variant(const Surface_mesh_3& surface, const std::string& va
     copy.point(v) = Surface_mesh_3::Point(y[0], y[1], y[2]);
   }
   Surface_input_report report;
-  return prepare_surface(copy, Surface_input_options(), &report);
+  return rd_cli::prepare_surface(copy, Surface_input_options(), &report);
 }
 
 } // namespace
@@ -151,7 +152,7 @@ int main(int argc, char** argv)
     try
     {
       Surface_input_report report;
-      surface = read_surface(path, Surface_input_options(), &report);
+      surface = rd_cli::read_surface(path, Surface_input_options(), &report);
     }
     catch(const Input_error& e)
     {
@@ -187,19 +188,21 @@ int main(int argc, char** argv)
           timer.start();
           std::string verdict = "ok";
           Mesh_result_3<> result;
+          rd_cli::Stderr_progress_visitor silent; // one line per run is printed below
+          silent.quiet = true;
           try
           {
             if(algorithm == "revised")
             {
               Revised_delaunay_options o;
               o.granularity = g;
-              result = revised_delaunay_mesh_3(copy, o);
+              result = rd_cli::mesh_revised(copy, o, cli::Policy_choice(), silent);
             }
             else
             {
               Space_disassembling_options o;
               o.granularity = g;
-              result = space_disassembling_mesh_3(copy, o);
+              result = rd_cli::mesh_space(copy, o, silent);
             }
           }
           catch(const std::exception& e)
@@ -213,7 +216,7 @@ int main(int argc, char** argv)
           std::size_t below5 = 0;
           if(verdict == "ok")
           {
-            const Quality_report q = compute_quality_3(result.mesh, &copy, qo);
+            const Quality_report q = rd_cli::quality(result.mesh, &copy, qo);
             min_dihedral = q.min_dihedral;
             below5 = q.slivers_min_dihedral_below_5;
             if(result.status != Mesh_status::success)

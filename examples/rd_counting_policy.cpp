@@ -4,6 +4,7 @@
 // so the mesh is the default one; the counts are what a robustness study
 // reads (how often the core meets a degenerate sign). No library header is
 // edited. Usage: rd_counting_policy [SURFACE.off] [GRANULARITY]
+#include "cli_read_surface.h"
 #include "cli_report.h"
 
 #include <RevisedDelaunay/compute_quality_3.h>
@@ -59,7 +60,7 @@ int main(int argc, char** argv)
   const int granularity = argc > 2 ? std::stoi(argv[2]) : 20;
   try
   {
-    const Surface_mesh_3 surface = read_surface(input);
+    const Surface_mesh_3 surface = rd_cli::read_surface(input);
     Revised_delaunay_options options;
     options.granularity = granularity;
     const Mesh_result_3<> result =

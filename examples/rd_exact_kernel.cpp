@@ -9,6 +9,7 @@
 // positive in CGAL's code, instantiated here; nothing of ours is involved.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+#include "cli_read_surface.h"
 #include "cli_report.h"
 
 #include <RevisedDelaunay/compute_quality_3.h>
@@ -63,7 +64,7 @@ int main(int argc, char** argv)
   const int granularity = argc > 2 ? std::stoi(argv[2]) : 10;
   try
   {
-    const Surface_mesh_3 read = read_surface(input);
+    const Surface_mesh_3 read = rd_cli::read_surface(input);
     CGAL::Surface_mesh<CGAL::Epeck::Point_3> surface; // the points converted once, exactly
     CGAL::copy_face_graph(read, surface);
 

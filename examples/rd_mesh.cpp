@@ -1,6 +1,7 @@
 // rd_mesh: meshes a closed surface with the library's algorithms and reports
 // the quality. See `rd_mesh --help`.
 #include "cli_common.h"
+#include "cli_meshers.h"
 #include "cli_policies.h"
 #include "cli_report.h"
 
@@ -264,21 +265,19 @@ Mesh_result_3<> run_algorithm(const std::string& algorithm, const Surface_mesh_3
     Space_disassembling_options so;
     so.granularity = o.granularity;
     if(image_oracle)
-      return space_disassembling_mesh_3_with_oracle(*image_oracle, so, visitor);
-    return space_disassembling_mesh_3(surface, so, visitor);
+      return rd_cli::mesh_space(*image_oracle, so, visitor);
+    return rd_cli::mesh_space(surface, so, visitor);
   }
   if(algorithm == "revised")
   {
     Revised_delaunay_options ro = o.revised;
     ro.granularity = o.granularity;
     ro.seed = unsigned(o.seed);
-    return cli::with_core_policies(o.policies, [&](auto policies) {
-      return revised_delaunay_mesh_3<CGAL::Default, typename decltype(policies)::type>(surface, ro, visitor);
-    });
+    return rd_cli::mesh_revised(surface, ro, o.policies, visitor);
   }
   Traditional_delaunay_options to;
   to.drop_outside_tets = o.drop_outside;
-  return traditional_delaunay_mesh_3(surface, to, visitor);
+  return rd_cli::mesh_traditional(surface, to, visitor);
 }
 
 } // namespace
@@ -353,7 +352,7 @@ int main(int argc, char** argv)
       else
       {
         Image_segmentation_report sr;
-        surface = segment_image(image, so, &sr, visitor);
+        surface = rd_cli::segment(image, so, &sr, visitor);
         for(const std::string& n : sr.notices)
           visitor.on_notice(n);
       }
@@ -364,7 +363,7 @@ int main(int argc, char** argv)
         throw Input_error(Input_error_kind::invalid_parameter,
                           "--label, --threshold, --segmentation and --seed-point apply to images only, and " +
                             o.input + " is a surface");
-      surface = read_surface(o.input, in_options, &in_report);
+      surface = rd_cli::read_surface(o.input, in_options, &in_report);
       visitor.on_stage_end("read surface", timer.time());
       for(const std::string& n : in_report.notices)
         visitor.on_notice(n);
@@ -385,9 +384,9 @@ int main(int argc, char** argv)
         visitor.on_notice(n);
       Quality_report q;
       if(o.report == "none")
-        q.validity = check_validity(result.mesh); // what decides whether the mesh is written
+        q.validity = rd_cli::validity(result.mesh); // what decides whether the mesh is written
       else
-        q = compute_quality_3(result.mesh, image_oracle ? nullptr : &surface);
+        q = rd_cli::quality(result.mesh, image_oracle ? nullptr : &surface);
       q.stage_times = result.stage_times;
       std::string label = algorithm;
       bool refused = false;

@@ -17,6 +17,7 @@
 // crashes or hangs is recorded and classified; the tool itself goes on.
 // POSIX only (fork, pipe, waitpid, alarm, setrlimit).
 #include "cli_policies.h"
+#include "cli_read_surface.h"
 
 #include <RevisedDelaunay/AABB_inside_oracle_3.h>
 #include <RevisedDelaunay/Delaunay_policies.h>
@@ -377,7 +378,7 @@ struct Surface_input
 
 std::unique_ptr<Surface_input> prepare_surface(const std::string& path, int granularity)
 {
-  const RD::Surface_mesh_3 input = RD::read_surface(path);
+  const RD::Surface_mesh_3 input = rd_cli::read_surface(path);
   const RD::Revised_delaunay_options defaults;
   auto s = std::make_unique<Surface_input>();
   RD::Surface_optimization_options so;

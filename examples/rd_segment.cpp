@@ -2,6 +2,7 @@
 // segmentation or by the marching iso-surface, and the paper's Fig. 4
 // comparison of the two. See `rd_segment --help`.
 #include "cli_common.h"
+#include "cli_meshers.h"
 
 #include <RevisedDelaunay/surface_from_image.h>
 
@@ -198,7 +199,7 @@ int main(int argc, char** argv)
       om.method = method;
       visitor.prefix = method + ": ";
       Image_segmentation_report report;
-      Surface_mesh_3 surface = segment_image(image, om, &report, visitor);
+      Surface_mesh_3 surface = rd_cli::segment(image, om, &report, visitor);
       for(const std::string& n : report.notices)
         visitor.on_notice(n);
       if(method == "balloon" && !quiet)

@@ -3,6 +3,7 @@
 // implicit solve's CG iterations, and the tets a mass-spring push inverts.
 // See `rd_simulate --help` and doc/simulation.md.
 #include "cli_common.h"
+#include "cli_meshers.h"
 #include "cli_simulation.h"
 
 #include <RevisedDelaunay/compute_simulation_fitness_3.h>
@@ -133,7 +134,7 @@ int main(int argc, char** argv)
     const Tetrahedral_mesh_3<> mesh = read_mesh(o.input, &read_report);
     if(read_report.flipped_tets)
       visitor.on_notice(std::to_string(read_report.flipped_tets) + " negatively oriented tets reordered");
-    const Simulation_fitness f = compute_simulation_fitness_3(mesh, o.material, o.fitness, visitor);
+    const Simulation_fitness f = rd_cli::fitness(mesh, o.material, o.fitness, visitor);
     if(o.report == "json")
       rd_cli::print_fitness_json(std::cout, f, o.material, o.fitness);
     else

@@ -7,17 +7,24 @@ include(GoogleTest)
 # unit compiles in 125 s instead of 152 s (test_revised_delaunay, session 19:
 # its flags.make compile line with -O2, then -O3, both at once on 2 cores),
 # which the suite's 20-minute budget needs; the tools the tests run stay -O3.
+# The input check and the image segmentation that ends with it, compiled
+# once for every unit (test_support.h), with the units' flags.
+set(RD_TEST_DEFINITIONS
+  RD_DATA_DIR="${RD_DATA_DIR}"
+  RD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  RD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_library(rd_test_support STATIC support/surface_input.cpp ${PROJECT_SOURCE_DIR}/examples/cli/read_surface.cpp)
+target_link_libraries(rd_test_support PUBLIC RevisedDelaunay::RevisedDelaunay)
+target_compile_options(rd_test_support PRIVATE ${RD_WARNINGS} -UNDEBUG -O2)
+target_compile_definitions(rd_test_support PRIVATE ${RD_TEST_DEFINITIONS})
 file(GLOB RD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RD_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   set_property(GLOBAL APPEND PROPERTY RD_CHECK_TARGETS ${name})
-  target_link_libraries(${name} PRIVATE RevisedDelaunay::RevisedDelaunay GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE rd_test_support RevisedDelaunay::RevisedDelaunay GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${RD_WARNINGS} -UNDEBUG -O2)
-  target_compile_definitions(${name} PRIVATE
-    RD_DATA_DIR="${RD_DATA_DIR}"
-    RD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    RD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  target_compile_definitions(${name} PRIVATE ${RD_TEST_DEFINITIONS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 

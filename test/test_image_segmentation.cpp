@@ -5,6 +5,8 @@
 #include <RevisedDelaunay/space_disassembling_mesh_3.h>
 #include <RevisedDelaunay/surface_from_image.h>
 
+#include "test_support.h"
+
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -274,7 +276,7 @@ TEST(ImageSegmentation, BalloonRecoversEllipsoidVolume)
   const std::array<double, 3> axes{{14, 11, 12}};
   const Voxel_image_3 im = ellipsoid_image(axes, 3);
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, label_options(3), &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, label_options(3), &r);
   const double analytic = 4.0 / 3.0 * CGAL_PI * axes[0] * axes[1] * axes[2];
   const double volume = CGAL::to_double(PMP::volume(sm));
   EXPECT_NEAR(volume / analytic, 1.0, 0.02) << "volume " << volume << " analytic " << analytic;
@@ -297,7 +299,7 @@ TEST(ImageSegmentation, BalloonRecoversEllipsoidVolume)
   EXPECT_LE(m.hausdorff_voxels, 1.5);
 
   // deterministic: the same image gives the same surface
-  const Surface_mesh_3 again = segment_image(im, label_options(3));
+  const Surface_mesh_3 again = rd_test::segment_image(im, label_options(3));
   ASSERT_EQ(num_vertices(again), num_vertices(sm));
   for(auto v : vertices(sm))
     ASSERT_EQ(again.point(v), sm.point(v));
@@ -338,7 +340,7 @@ TEST(ImageSegmentation, MarchingReferenceIsClosedWithTheLabelVolume)
   const Voxel_image_3 im = ellipsoid_image(axes, 3);
   Image_segmentation_options o = label_options(3);
   o.method = "marching";
-  const Surface_mesh_3 sm = segment_image(im, o);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, o);
   EXPECT_TRUE(CGAL::is_closed(sm));
   EXPECT_FALSE(PMP::does_self_intersect(sm));
   EXPECT_EQ(euler_of(sm), 2);
@@ -350,19 +352,19 @@ TEST(ImageSegmentation, BadLabelsAndSeedsGiveClearErrors)
 {
   const Voxel_image_3 im = ellipsoid_image({{14, 11, 12}}, 3);
   std::string msg;
-  EXPECT_EQ(error_kind([&] { segment_image(im, label_options(7)); }, &msg), Input_error_kind::empty_input);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, label_options(7)); }, &msg), Input_error_kind::empty_input);
   EXPECT_NE(msg.find("label 7"), std::string::npos) << msg;
   EXPECT_NE(msg.find("values present: 0, 3"), std::string::npos) << msg;
-  EXPECT_EQ(error_kind([&] { segment_image(im, Image_segmentation_options{}); }), Input_error_kind::invalid_parameter);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, Image_segmentation_options{}); }), Input_error_kind::invalid_parameter);
   Image_segmentation_options o = label_options(3);
   o.seed_point = std::array<double, 3>{{10.5, -4.5, 3.5}}; // a corner voxel, background
-  EXPECT_EQ(error_kind([&] { segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
   EXPECT_NE(msg.find("outside the organ"), std::string::npos) << msg;
   o.seed_point = std::array<double, 3>{{-100, 0, 0}};
-  EXPECT_EQ(error_kind([&] { segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
   o = label_options(3);
   o.method = "snake";
-  EXPECT_EQ(error_kind([&] { segment_image(im, o); }), Input_error_kind::invalid_parameter);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, o); }), Input_error_kind::invalid_parameter);
 
   // a torus (genus 1) is refused: a balloon is a sphere
   Voxel_image_3 torus = im;
@@ -374,7 +376,7 @@ TEST(ImageSegmentation, BadLabelsAndSeedsGiveClearErrors)
         const double rho = std::sqrt(x * x + y * y) - 12;
         torus.values[torus.index(i, j, k)] = (rho * rho + z * z <= 16) ? 1.f : 0.f;
       }
-  EXPECT_EQ(error_kind([&] { segment_image(torus, label_options(1)); }, &msg), Input_error_kind::invalid_parameter);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(torus, label_options(1)); }, &msg), Input_error_kind::invalid_parameter);
   EXPECT_NE(msg.find("genus 0"), std::string::npos) << msg;
 }
 
@@ -389,16 +391,16 @@ TEST(ImageSegmentation, GrayLevelThresholdAndWindow)
   o.threshold = 100;
   o.method = "marching";
   Image_segmentation_report r1;
-  segment_image(im, o, &r1);
+  rd_test::segment_image(im, o, &r1);
   Image_segmentation_options w;
   w.window = std::array<double, 2>{{150, 200}};
   w.method = "marching";
   Image_segmentation_report r2;
-  segment_image(im, w, &r2);
+  rd_test::segment_image(im, w, &r2);
   EXPECT_EQ(r1.voxels, r2.voxels);
   EXPECT_GT(r1.voxels, 1000u);
   w.window = std::array<double, 2>{{300, 400}};
-  EXPECT_EQ(error_kind([&] { segment_image(im, w); }), Input_error_kind::empty_input);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, w); }), Input_error_kind::empty_input);
 }
 
 /// Triangle quality and smoothness of a surface, without the checks of
@@ -437,7 +439,7 @@ void expect_liver_criteria(const Voxel_image_3& im)
 {
   Image_segmentation_options o = label_options(255);
   Image_segmentation_report r;
-  const Surface_mesh_3 balloon = segment_image(im, o, &r);
+  const Surface_mesh_3 balloon = rd_test::segment_image(im, o, &r);
   // sample-capped: each side is sampled at its vertices, whose spacing on
   // the label boundary (its triangles are under a voxel) is what matters
   const Segmentation_measures b = measure_segmentation(balloon, im, o, 60000);
@@ -620,13 +622,13 @@ TEST(ImageIsoSurface, AnyGenusThroughMarchingAndTheBalloonNamesIt)
 {
   const Voxel_image_3 im = torus_gray_image();
   std::string msg;
-  EXPECT_EQ(error_kind([&] { segment_image(im, threshold_options(60, "balloon")); }, &msg),
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, threshold_options(60, "balloon")); }, &msg),
             Input_error_kind::invalid_parameter);
   EXPECT_NE(msg.find("not genus 0"), std::string::npos) << msg;
   EXPECT_NE(msg.find("--segmentation marching"), std::string::npos) << msg;
 
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, threshold_options(60, "auto"), &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, threshold_options(60, "auto"), &r);
   EXPECT_EQ(r.method, "marching");
   ASSERT_FALSE(r.notices.empty());
   EXPECT_NE(r.notices[0].find("the marching iso-surface is used"), std::string::npos) << r.notices[0];
@@ -647,7 +649,7 @@ TEST(ImageIsoSurface, NestedShellsAreKeptAndOrientedByDepth)
 {
   const Voxel_image_3 im = hollow_ball_image();
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, threshold_options(90), &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, threshold_options(90), &r);
   std::vector<std::size_t> component(num_faces(sm));
   EXPECT_EQ(PMP::connected_components(sm, CGAL::make_property_map(component)), 2u);
   const double exact = 4.0 / 3.0 * CGAL_PI * (12.5 * 12.5 * 12.5 - 5.5 * 5.5 * 5.5);
@@ -686,7 +688,7 @@ TEST(ImageIsoSurface, SpecksAreDroppedAndBubblesFilledWithNotices)
     },
     {{31, 31, 31}}, {{1, 1, 1}});
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, threshold_options(0), &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, threshold_options(0), &r);
   EXPECT_EQ(r.iso.components, 3u);
   EXPECT_EQ(r.iso.dropped_components, 1u); // the speck: its volume is taken away
   EXPECT_EQ(r.iso.filled_cavities, 1u);    // the bubble: its volume is added
@@ -706,7 +708,7 @@ TEST(ImageIsoSurface, SpecksAreDroppedAndBubblesFilledWithNotices)
   Image_segmentation_options keep = threshold_options(0);
   keep.min_component_voxels = 0;
   Image_segmentation_report rk;
-  const Surface_mesh_3 all = segment_image(im, keep, &rk);
+  const Surface_mesh_3 all = rd_test::segment_image(im, keep, &rk);
   EXPECT_EQ(rk.iso.dropped_components + rk.iso.filled_cavities, 0u);
   std::vector<std::size_t> c2(num_faces(all));
   EXPECT_EQ(PMP::connected_components(all, CGAL::make_property_map(c2)), 3u);
@@ -765,7 +767,7 @@ TEST(ImageIsoSurface, SkullIsoSurfaceAndSpaceDisassemblingFromTheImage)
   const Voxel_image_3 im = read_image(path);
   Image_segmentation_options o = threshold_options(2.9, "auto");
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, o, &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, o, &r);
   EXPECT_EQ(r.method, "marching");
   EXPECT_EQ(r.euler_characteristic, 0);
   EXPECT_TRUE(CGAL::is_closed(sm));
@@ -812,7 +814,7 @@ TEST(ImageIsoSurface, ThinPartsKeepTheirMarchingTriangles)
     GTEST_SKIP() << path << " is missing (install libcgal-demo)";
   const Voxel_image_3 im = read_image(path);
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, threshold_options(3.3), &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, threshold_options(3.3), &r);
   EXPECT_GT(r.iso.edge_length, 0); // a remeshing was kept
   EXPECT_GT(r.iso.kept_faces, 0u);
   EXPECT_LT(r.iso.kept_faces, num_faces(sm) / 4);
@@ -834,12 +836,12 @@ TEST(ImageIsoSurface, TinyOrganFallsToMarching)
   const Voxel_image_3 im = box_image("'tiny'", {{6, 6, 6}}, {{1, 1, 1}}, {{2, 2, 2}}, {{3, 3, 2}}, 4);
   std::string msg;
   Image_segmentation_options o = label_options(4);
-  EXPECT_EQ(error_kind([&] { segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
+  EXPECT_EQ(error_kind([&] { rd_test::segment_image(im, o); }, &msg), Input_error_kind::invalid_parameter);
   EXPECT_NE(msg.find("thinner than the balloon's smoothing"), std::string::npos) << msg;
   EXPECT_NE(msg.find("--segmentation marching"), std::string::npos) << msg;
   o.method = "auto";
   Image_segmentation_report r;
-  const Surface_mesh_3 sm = segment_image(im, o, &r);
+  const Surface_mesh_3 sm = rd_test::segment_image(im, o, &r);
   EXPECT_EQ(r.method, "marching");
   EXPECT_EQ(r.iso.dropped_components, 0u);
   EXPECT_TRUE(CGAL::is_closed(sm));

@@ -159,7 +159,7 @@ void expect_conforming_boundary(const std::string& name, int g, double min_dihed
 TEST(RevisedDelaunay, HollowSphereKeepsBothShellsAndAnEmptyCavity)
 {
   Surface_input_report in;
-  const Surface_mesh_3 s = read_surface(RD_TEST_DATA_DIR "/hollow_sphere.off", {}, &in);
+  const Surface_mesh_3 s = rd_test::read_surface(RD_TEST_DATA_DIR "/hollow_sphere.off", {}, &in);
   EXPECT_EQ(in.nested_components, 1u);
   EXPECT_TRUE(in.orientation_flipped);
   Tetrahedral_mesh_3<> revised;
@@ -193,7 +193,7 @@ TEST(RevisedDelaunay, SkullFromTheImageKeepsTheIsoSurface)
   Image_segmentation_options so;
   so.threshold = 2.9;
   so.method = "auto";
-  const Surface_mesh_3 s = segment_image(im, so);
+  const Surface_mesh_3 s = rd_test::segment_image(im, so);
   EXPECT_EQ(long(num_vertices(s)) - long(num_edges(s)) + long(num_faces(s)), -4); // one shell of genus 3
   Tetrahedral_mesh_3<> mesh;
   expect_conforming_boundary("skull", s, 20, 5.0, 0, &mesh);
@@ -711,7 +711,7 @@ TEST(TraditionalDelaunay, ElephantHullIsAClosedManifold)
 // surface, and keep all 8 facets.
 TEST(BoundaryRecovery, SchoenhardtPolyhedronKeepsEveryFacet)
 {
-  const Surface_mesh_3 s = read_surface(std::string(RD_TEST_DATA_DIR) + "/schoenhardt.off");
+  const Surface_mesh_3 s = rd_test::read_surface(std::string(RD_TEST_DATA_DIR) + "/schoenhardt.off");
   for(int g : {1, 2, 5, 10})
   {
     Revised_delaunay_options o;
@@ -971,7 +971,7 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
     s.point(v) = Surface_mesh_3::Point(y[0], y[1], y[2]);
   }
   Surface_input_report input;
-  s = prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies
+  s = rd_test::prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies
   Stop_at_slivers first, second; // on this mesh the step takes seconds
   Revised_delaunay_options o;
   o.granularity = 20;

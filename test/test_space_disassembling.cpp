@@ -280,7 +280,7 @@ TEST(InsideOracle, AnalyticSphere)
 TEST(InsideOracle, PointsExactlyOnTheSurface)
 {
   // On the unit cube's faces, edges and corners: exactly on the surface.
-  const Surface_mesh_3 cube = read_surface(std::string(RD_TEST_DATA_DIR) + "/cube.off");
+  const Surface_mesh_3 cube = rd_test::read_surface(std::string(RD_TEST_DATA_DIR) + "/cube.off");
   const AABB_inside_oracle_3<Surface_mesh_3> on_cube(cube);
   using P = CGAL::Epick::Point_3;
   for(const P& p : {P(0.5, 0.5, 0), P(0.25, 1, 0.75), P(0, 0.3, 0.3), P(1, 0.5, 1), P(0, 0, 0), P(1, 1, 1)})

@@ -1,9 +1,14 @@
 // Shared by the tests: CGAL's sample surfaces, read (and checked) once per run.
+// The input check (read_surface.h) is compiled once for every test unit: it
+// took about 40 s of each unit's compile time (session 20).
 #ifndef REVISED_DELAUNAY_TEST_SUPPORT_H
 #define REVISED_DELAUNAY_TEST_SUPPORT_H
 
 #include <RevisedDelaunay/Tetrahedral_mesh_3.h>
 #include <RevisedDelaunay/read_surface.h>
+#include <RevisedDelaunay/surface_from_image.h>
+
+#include "../examples/cli_read_surface.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -14,13 +19,23 @@
 
 namespace rd_test {
 
+/// `RevisedDelaunay::read_surface` and `prepare_surface`, as the tools have
+/// them (examples/cli/read_surface.cpp, compiled again with the tests' flags).
+using rd_cli::prepare_surface;
+using rd_cli::read_surface;
+
+/// `RevisedDelaunay::segment_image` (which ends with the input check), in test/support/.
+RevisedDelaunay::Surface_mesh_3 segment_image(const RevisedDelaunay::Voxel_image_3& image,
+                                              const RevisedDelaunay::Image_segmentation_options& options,
+                                              RevisedDelaunay::Image_segmentation_report* report = nullptr);
+
 /// `file` in CGAL's data/meshes (e.g. "femur.off"), cached.
 inline const RevisedDelaunay::Surface_mesh_3& sample_surface(const std::string& file)
 {
   static std::map<std::string, RevisedDelaunay::Surface_mesh_3> cache;
   auto it = cache.find(file);
   if(it == cache.end())
-    it = cache.emplace(file, RevisedDelaunay::read_surface(std::string(RD_DATA_DIR) + "/meshes/" + file)).first;
+    it = cache.emplace(file, rd_test::read_surface(std::string(RD_DATA_DIR) + "/meshes/" + file)).first;
   return it->second;
 }
 

@@ -4,6 +4,8 @@
 #include <RevisedDelaunay/optimize_surface_3.h>
 #include <RevisedDelaunay/read_surface.h>
 
+#include "test_support.h"
+
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -246,7 +248,7 @@ TEST(Butterfly, RegularStencilOnFlatGrid)
 
 TEST(Butterfly, SphereIsApproximatedBetterThanMidpoints)
 {
-  Mesh m = read_surface(data("sphere.off"));
+  Mesh m = rd_test::read_surface(data("sphere.off"));
   const std::vector<Point> old = points_of(m);
   ASSERT_EQ(old.size(), 162u);
   // Centre and radius of the input's vertices (all on one sphere).
@@ -285,7 +287,7 @@ TEST(Butterfly, SphereIsApproximatedBetterThanMidpoints)
 
 TEST(Butterfly, Deterministic)
 {
-  const Mesh input = read_surface(data("sphere.off"));
+  const Mesh input = rd_test::read_surface(data("sphere.off"));
   Mesh a = input, b = input;
   butterfly_subdivision(a, CGAL::parameters::number_of_iterations(2));
   butterfly_subdivision(b, CGAL::parameters::number_of_iterations(2));
@@ -302,7 +304,7 @@ TEST(Butterfly, Deterministic)
 
 TEST(Butterfly, AdaptiveIsConformingWithButterflyPoints)
 {
-  const Mesh input = read_surface(data("sphere.off"));
+  const Mesh input = rd_test::read_surface(data("sphere.off"));
   Mesh uniform = input;
   butterfly_subdivision(uniform);
   std::set<std::tuple<double, double, double>> butterfly_points;
@@ -352,7 +354,7 @@ TEST(OptimizeSurface, ModeStringsAndSpacing)
   for(const char* s : {"none", "refine", "simplify", "auto", "remesh"})
     EXPECT_EQ(to_string(surface_mode_from_string(s)), s);
   EXPECT_THROW(surface_mode_from_string("smooth"), Input_error);
-  const Mesh sphere = read_surface(data("sphere.off"));
+  const Mesh sphere = rd_test::read_surface(data("sphere.off"));
   const CGAL::Bbox_3 bb = PMP::bbox(sphere);
   const double longest = std::max({bb.xmax() - bb.xmin(), bb.ymax() - bb.ymin(), bb.zmax() - bb.zmin()});
   EXPECT_DOUBLE_EQ(granularity_spacing(sphere, 20), longest / 20);
@@ -364,7 +366,7 @@ TEST(OptimizeSurface, ModeStringsAndSpacing)
 
 TEST(OptimizeSurface, NoneIsIdentity)
 {
-  const Mesh input = read_surface(data("femur.off"));
+  const Mesh input = rd_test::read_surface(data("femur.off"));
   Surface_optimization_options o;
   o.mode = Surface_mode::none;
   Surface_optimization_report r;
@@ -378,7 +380,7 @@ TEST(OptimizeSurface, NoneIsIdentity)
 
 TEST(OptimizeSurface, RefineSphereBelowTarget)
 {
-  const Mesh input = read_surface(data("sphere.off"));
+  const Mesh input = rd_test::read_surface(data("sphere.off"));
   Surface_optimization_options o;
   o.mode = Surface_mode::refine;
   o.target_edge_length = 0.04; // input mean edge 0.15
@@ -425,7 +427,7 @@ TEST(OptimizeSurface, RefineRepairsButterflyOvershoot)
 
 TEST(OptimizeSurface, SimplifyFemurKeepsItSound)
 {
-  const Mesh input = read_surface(data("femur.off"));
+  const Mesh input = rd_test::read_surface(data("femur.off"));
   Surface_optimization_options o;
   o.mode = Surface_mode::simplify;
   o.target_edge_length = granularity_spacing(input, 10);
@@ -446,7 +448,7 @@ TEST(OptimizeSurface, RemeshFemurRemovesItsCapsAndStaysSound)
   // after the isotropic remeshing and the cap flips at most 2 are left, none
   // over 160, and the surface is sound with nearly the same volume (shorter
   // edges are retried where the thin parts fold).
-  const Mesh input = read_surface(data("femur.off"));
+  const Mesh input = rd_test::read_surface(data("femur.off"));
   Surface_optimization_options o;
   o.mode = Surface_mode::remesh;
   o.target_edge_length = granularity_spacing(input, 20);
@@ -493,7 +495,7 @@ TEST(OptimizeSurface, AutoFollowsTheDocumentedRule)
   const int granularities[] = {10, 20, 40};
   for(const Case& c : cases)
   {
-    const Mesh input = read_surface(data(c.file));
+    const Mesh input = rd_test::read_surface(data(c.file));
     const double v0 = PMP::volume(input);
     for(int k = 0; k < 3; ++k)
     {
