@@ -39,7 +39,8 @@ endforeach()
 # the other core idle. Their cost (seconds, measured in session 19) makes
 # ctest start them first.
 set(RD_TEST_COSTS corpus.tiny 98 corpus.round 74 corpus.cad 57 corpus.small 41 corpus.cad_flat_quads 25
-                  corpus.cad_planar_fans 18 cli.rd_simulate.revised_pushes_come_back 15 corpus.cad_flipnm 14)
+                  corpus.cad_planar_fans 18 cli.rd_simulate.revised_pushes_come_back 15 corpus.cad_flipnm 14
+                  corpus.cad_surface_points 35)
 list(LENGTH RD_TEST_COSTS rd_n)
 math(EXPR rd_last "${rd_n} - 1")
 foreach(i RANGE 0 ${rd_last} 2)

@@ -57,4 +57,12 @@ if(TARGET rd_corpus AND EXISTS ${RD_DATA_DIR}/meshes/femur.off)
             ${RD_DATA_DIR}/meshes/oblong.off ${RD_DATA_DIR}/meshes/rotor_small.off ${RD_DATA_DIR}/meshes/turbine.off)
   set_tests_properties(corpus.cad_flipnm PROPERTIES PASS_REGULAR_EXPRESSION "summary: 3 runs, 0 broke a promise"
                                                     TIMEOUT 900)
+  # A CAD copy that neither of the first two passes recovers, and the third
+  # does: points put on the surface where its rounds fail, every one taken
+  # off again (session 20, recover_boundary.h); every facet kept, at g = 20.
+  add_test(NAME corpus.cad_surface_points
+    COMMAND $<TARGET_FILE:rd_corpus> --quiet --granularity 20 --variants scale1e3 --algorithms revised
+            ${RD_DATA_DIR}/meshes/cheese.off)
+  set_tests_properties(corpus.cad_surface_points PROPERTIES PASS_REGULAR_EXPRESSION "summary: 1 runs, 0 broke a promise"
+                                                           TIMEOUT 900)
 endif()

@@ -981,9 +981,12 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
     GTEST_SKIP() << "the recovery now keeps every facet of this copy: give this test another failing input";
   EXPECT_EQ(a.status, Mesh_status::failed);
   EXPECT_FALSE(a.missing_facets.empty());
-  // Both recovery passes ran (recover_boundary.h); the one kept has the fewer left.
+  // All three recovery passes ran (recover_boundary.h); the one kept has the fewest left.
   EXPECT_GT(skipped.first_pass_missing, 0u);
-  EXPECT_LE(skipped.facets_still_missing, skipped.first_pass_missing);
+  EXPECT_GT(skipped.second_pass_missing, 0u);
+  EXPECT_LE(skipped.facets_still_missing, std::min(skipped.first_pass_missing, skipped.second_pass_missing));
+  EXPECT_GE(skipped.kept_pass, 1);
+  EXPECT_LE(skipped.kept_pass, 3);
   EXPECT_FALSE(first.reached());
   EXPECT_FALSE(skipped.slivers_eliminated);
   EXPECT_NE(skipped.slivers_skipped.find("facets missing"), std::string::npos) << skipped.slivers_skipped;

@@ -79,11 +79,10 @@ struct Revised_delaunay_options
   double facet_protection = 1.0;
   /// §3.8: recover the missing surface edges and facets and cut along the surface.
   bool recover_boundary = true;
-  /// Experimental, off by default: when the recovery's fills leave facets
-  /// missing, put points on the surface (halving what is missing), then
-  /// take each off again (internal/recovery/surface_steiner_points.h). It
-  /// leaves fewer facets missing on the corpus's failing CAD copies, not
-  /// none yet, and can take minutes there (doc/boundary_recovery.md).
+  /// Experimental, off by default: put points on the surface (halving what
+  /// is missing), then take each off again, in every pass of the recovery
+  /// where its fills leave facets missing, not only in the last
+  /// (internal/recovery/recover_boundary.h, surface_steiner_points.h).
   bool surface_steiner_points = false;
   /// §3.9: flips and smoothing of the interior (sliver engineer's function).
   bool eliminate_slivers = true;
@@ -139,10 +138,11 @@ struct Revised_delaunay_report
   std::size_t outer_regions_left_empty = 0; ///< outer sides of patches left empty (the cut drops them)
   std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
   /// Facets the recovery's first pass left, 0 if none (then no second pass
-  /// ran); whether the second pass, from the same start, was kept
-  /// (internal/recovery/recover_boundary.h).
+  /// ran); those the second left, 0 if none (then no third pass ran); the
+  /// pass whose mesh was kept, 1 to 3 (internal/recovery/recover_boundary.h).
   std::size_t first_pass_missing = 0;
-  bool second_pass_kept = false;
+  std::size_t second_pass_missing = 0;
+  int kept_pass = 1;
   bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
   // §3.9
   bool slivers_eliminated = false;
@@ -182,8 +182,10 @@ struct Revised_delaunay_report
                 " free Steiner points, " + s(flips) + " flips, " + s(patches_refilled) + " cavities re-filled (" +
                 s(outer_regions_left_empty) + " outer sides left empty), " + s(recovery_rounds) + " rounds, " +
                 s(adjacency_errors) + " adjacency errors" +
-                (first_pass_missing ? "; the first pass left " + s(first_pass_missing) + " facets, the second pass " +
-                                          (second_pass_kept ? "was kept" : "did no better")
+                (first_pass_missing ? "; the first pass left " + s(first_pass_missing) + " facets" +
+                                          (second_pass_missing ? ", the second " + s(second_pass_missing)
+                                                               : std::string()) +
+                                          ", pass " + std::to_string(kept_pass) + " was kept"
                                     : std::string()) +
                 (surface_points_put ? ", " + s(surface_points_put) + " points put on the surface and " +
                                           s(surface_points_left) + " of them left on it"
@@ -519,7 +521,8 @@ private:
     m_report.outer_regions_left_empty = br.counts.outer_regions_left_empty;
     m_report.points_dropped_recovery = br.counts.free_points_dropped;
     m_report.first_pass_missing = br.first_pass_missing;
-    m_report.second_pass_kept = br.second_pass_kept;
+    m_report.second_pass_missing = br.second_pass_missing;
+    m_report.kept_pass = br.kept_pass;
     // Facets whose vertices were lost are missing too.
     std::vector<Index> out;
     for(Index k : left)

@@ -3,10 +3,10 @@
 // edges first, by flips, then by cavities re-filled as cones from an end of
 // the edge, then with free Steiner points near the edge; then the missing
 // facets, by flips, then by patch cavities, then with free Steiner points
-// under them. No point is put on the surface (TetGen's -Y), unless the
-// experimental last resort is asked for (surface_steiner_points.h), which
-// takes each one off again or reports its facets missing. Recovered edges
-// and facets are never removed again, so each success is final.
+// under them. No point is put on the surface (TetGen's -Y), except by the
+// last pass, which runs only where the others fail (surface_steiner_points.h):
+// it takes each such point off again or reports its facets missing.
+// Recovered edges and facets are never removed again, so each success is final.
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
 
@@ -41,7 +41,8 @@ struct Boundary_recovery_report
   std::size_t surface_points = 0;      ///< points put on the surface, all taken off again ...
   std::size_t surface_points_left = 0; ///< ... but these, when a facet stays missing
   std::size_t first_pass_missing = 0;  ///< facets the first pass left (0: no second pass)
-  bool second_pass_kept = false;       ///< the second pass's mesh is the one returned
+  std::size_t second_pass_missing = 0; ///< facets the second pass left (0: no third pass)
+  int kept_pass = 1;                   ///< the pass whose mesh is returned (1, 2 or 3)
   Recovery_counts counts;
 };
 
@@ -50,14 +51,14 @@ struct Recovery_plan
 {
   bool reflex_trials = false; ///< remove reflex edges of blocking faces by undoable trials (recover_edges.h)
   Kernel_solver kernel_solver = Kernel_solver::exact; ///< the Steiner points' kernel program (kernel_point.h)
+  bool surface_points = false; ///< where the rounds fail, points on the surface, then off it (surface_steiner_points.h)
 };
 
 /// One recovery from the mesh as it is, by `plan`: recover_boundary() below.
 template <class GT, class Point_3>
 std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
                                          const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
-                                         Boundary_recovery_report& report, bool surface_points,
-                                         const Recovery_plan& plan)
+                                         Boundary_recovery_report& report, const Recovery_plan& plan)
 {
   report = Boundary_recovery_report();
   Edge_set hard_edges;
@@ -241,7 +242,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
   };
 
   std::vector<Index> missing = rounds(facets, true);
-  if(!missing.empty() && surface_points)
+  if(!missing.empty() && plan.surface_points)
   {
     // The last resort, when asked for: points on the surface, halving what
     // is still missing, then taken off it again (surface_steiner_points.h).
@@ -357,16 +358,20 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
  * (and `kind`). Returns the indices (into `facets`) of the facets still
  * missing.
  *
- * Two passes from the same start. The first uses the flips, the
- * Schönhardt point, the cavities and the free Steiner points, with the
- * exact kernel program. Only if it leaves a facet missing, the second
- * starts again from the mesh as it was given, adding the reflex-edge
- * trials and the bounded kernel solver; the pass with fewer facets
- * missing is kept (the first on a tie). Neither pass is complete, and
- * their failures are nearly disjoint: of the 40 CAD copies at g = 20 the
- * first alone fails 16, the two 5 (doc/boundary_recovery.md, "Two
- * passes"). A mesh the first pass recovers is bit for bit what it alone
- * gives.
+ * Up to three passes from the same start, each only if the ones before
+ * left a facet missing; the pass with the fewest facets missing is kept
+ * (the earlier on a tie):
+ *  1. the flips, the Schönhardt point, the cavities and the free Steiner
+ *     points, with the exact kernel program;
+ *  2. the same with the reflex-edge trials and the bounded kernel solver;
+ *  3. the second's plan, then points put on the surface where its rounds
+ *     fail and taken off again (TetGen's -Y does the same with its segment
+ *     points); a point it cannot take off leaves its facets missing.
+ * No pass is complete, and their failures are nearly disjoint: of the 40
+ * CAD copies at g = 20 the first alone fails 16, the first two 5, all three
+ * 3 (doc/boundary_recovery.md, "Three passes"). A mesh an earlier pass
+ * recovers is bit for bit what that pass alone gives. `surface_points`
+ * (the experimental option) puts points on the surface in every pass.
  *
  * Limits: each flip search stops after a number of flips proportional to
  * the cells the edge or facet crosses, and the Steiner points are at most
@@ -380,30 +385,57 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
 {
   Working_mesh<Point_3> start = m;
   std::vector<Index> start_kind = kind;
-  std::vector<Index> missing =
-      recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, surface_points, Recovery_plan());
-  if(missing.empty())
-    return missing;
-  Working_mesh<Point_3> first = std::move(m);
-  std::vector<Index> first_kind = std::move(kind);
-  const Boundary_recovery_report first_report = report;
-  m = std::move(start);
-  kind = std::move(start_kind);
-  Recovery_plan second;
-  second.reflex_trials = true;
-  second.kernel_solver = Kernel_solver::bounded;
-  std::vector<Index> again = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, surface_points, second);
-  if(again.size() < missing.size())
+  Recovery_plan plan;
+  plan.surface_points = surface_points;
+  std::vector<Index> best = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, plan);
+  if(best.empty())
+    return best;
+  const std::size_t first_missing = best.size();
+  std::size_t second_missing = 0;
+  int kept = 1;
+  plan.reflex_trials = true;
+  plan.kernel_solver = Kernel_solver::bounded;
+  for(int pass = 2; pass <= 3 && !best.empty(); ++pass)
   {
-    report.first_pass_missing = missing.size();
-    report.second_pass_kept = true;
-    return again;
+    if(pass == 3)
+    {
+      if(surface_points)
+        break; // the second pass had them already
+      plan.surface_points = true;
+    }
+    Working_mesh<Point_3> kept_mesh = std::move(m);
+    std::vector<Index> kept_kind = std::move(kind);
+    const Boundary_recovery_report kept_report = report;
+    // The last pass takes the start itself; an earlier one, a copy.
+    if(pass == 3 || surface_points)
+    {
+      m = std::move(start);
+      kind = std::move(start_kind);
+    }
+    else
+    {
+      m = start;
+      kind = start_kind;
+    }
+    std::vector<Index> again = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, plan);
+    if(pass == 2)
+      second_missing = again.size();
+    if(again.size() < best.size())
+    {
+      best = std::move(again);
+      kept = pass;
+    }
+    else
+    {
+      m = std::move(kept_mesh);
+      kind = std::move(kept_kind);
+      report = kept_report;
+    }
   }
-  m = std::move(first);
-  kind = std::move(first_kind);
-  report = first_report;
-  report.first_pass_missing = missing.size();
-  return missing;
+  report.first_pass_missing = first_missing;
+  report.second_pass_missing = (!surface_points && second_missing > 0) ? second_missing : 0;
+  report.kept_pass = kept;
+  return best;
 }
 
 } // namespace internal
