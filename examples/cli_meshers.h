@@ -1,8 +1,9 @@
 // The command-line tools' meshers, quality check, simulation figures and
 // image segmentation, each compiled once for every tool (examples/cli/).
 // A tool that called the library's templates itself would instantiate the
-// whole mesher again: rd_mesh, rd_compare and rd_corpus took 185, 227 and
-// 127 s to compile that way (session 20), most of the suite's build. These
+// whole mesher again: rd_mesh, rd_compare and rd_corpus took 149, 205 and
+// 126 s to compile that way, 51, 78 and 43 s now (scripts/compile-times,
+// session 20). These
 // are the library's calls with the tools' types (EPICK, Surface_mesh_3, the
 // stderr visitor), nothing more; the design snippets (rd_exact_kernel,
 // rd_counting_policy, rd_implicit_oracle) call the templates directly.

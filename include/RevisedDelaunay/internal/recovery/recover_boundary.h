@@ -406,8 +406,9 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
     Working_mesh<Point_3> kept_mesh = std::move(m);
     std::vector<Index> kept_kind = std::move(kind);
     const Boundary_recovery_report kept_report = report;
-    // The last pass takes the start itself; an earlier one, a copy.
-    if(pass == 3 || surface_points)
+    // The last pass to run takes the start itself; an earlier one, a copy.
+    const bool last = pass == 3 || surface_points;
+    if(last)
     {
       m = std::move(start);
       kind = std::move(start_kind);
