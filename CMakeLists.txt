@@ -123,6 +123,16 @@ endif()
 
 set(RD_WARNINGS -Wall -Wextra)
 
+# The input check (cli_read_surface.h), compiled once for the tools and the
+# tests: about 50 s of compiler time per unit that instantiates it. With
+# assertions on (-UNDEBUG -O2), as the tests need; it is a few per cent of a
+# tool's run.
+if(RD_BUILD_EXAMPLES OR RD_BUILD_TESTS)
+  add_library(rd_read_surface STATIC examples/cli/read_surface.cpp)
+  target_link_libraries(rd_read_surface PUBLIC RevisedDelaunay::RevisedDelaunay)
+  target_compile_options(rd_read_surface PRIVATE ${RD_WARNINGS} -UNDEBUG -O2)
+endif()
+
 if(RD_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -1,8 +1,8 @@
-# The tools' meshers and input check, compiled once (cli_meshers.h,
-# cli_read_surface.h): three units, so that the revised mesher's 12 policy
-# combinations compile beside the rest.
-add_library(rd_cli STATIC cli/mesh_revised.cpp cli/measure_and_mesh.cpp cli/read_surface.cpp)
-target_link_libraries(rd_cli PUBLIC RevisedDelaunay::RevisedDelaunay)
+# The tools' meshers, compiled once (cli_meshers.h): two units, so that the
+# revised mesher's 12 policy combinations compile beside the rest; the input
+# check is rd_read_surface (CMakeLists.txt).
+add_library(rd_cli STATIC cli/mesh_revised.cpp cli/measure_and_mesh.cpp)
+target_link_libraries(rd_cli PUBLIC RevisedDelaunay::RevisedDelaunay rd_read_surface)
 target_compile_options(rd_cli PRIVATE ${RD_WARNINGS})
 
 # Command-line tools and CGAL-style snippets; each .cpp is one executable.
@@ -21,9 +21,13 @@ endforeach()
 foreach(name rd_counting_policy rd_exact_kernel rd_implicit_oracle)
   target_compile_options(${name} PRIVATE -O1)
 endforeach()
-# The false positive rd_exact_kernel.cpp's pragma names (CGAL's Epic_converter):
-# at -O1 GCC reports it from code inlined where the pragma does not reach.
-target_compile_options(rd_exact_kernel PRIVATE -Wno-maybe-uninitialized)
+# At -O1 GCC reports two known false positives of -Wmaybe-uninitialized from
+# inlined CGAL and Boost code: the one rd_exact_kernel.cpp's pragma names
+# (CGAL's Epic_converter), and boost::optional in the Lindstrom-Turk placement
+# of the surface simplification (rd_counting_policy).
+foreach(name rd_counting_policy rd_exact_kernel)
+  target_compile_options(${name} PRIVATE -Wno-maybe-uninitialized)
+endforeach()
 foreach(name rd_mesh rd_compare rd_corpus rd_segment rd_simulate rd_robustness rd_counting_policy rd_exact_kernel)
   target_link_libraries(${name} PRIVATE rd_cli)
 endforeach()

@@ -1,6 +1,7 @@
-// The input check (read_surface.h), compiled once for every tool in
-// examples/cli/read_surface.cpp: about 45 s of each tool's compile time
-// otherwise (session 20), since every tool reads a surface.
+// The input check (read_surface.h), compiled once for every tool and test
+// (examples/cli/read_surface.cpp, the library rd_read_surface): about 45 s of
+// each unit's compile time otherwise (session 20), since every tool reads a
+// surface.
 #ifndef REVISED_DELAUNAY_EXAMPLES_CLI_READ_SURFACE_H
 #define REVISED_DELAUNAY_EXAMPLES_CLI_READ_SURFACE_H
 

@@ -7,14 +7,14 @@ include(GoogleTest)
 # unit compiles in 125 s instead of 152 s (test_revised_delaunay, session 19:
 # its flags.make compile line with -O2, then -O3, both at once on 2 cores),
 # which the suite's 20-minute budget needs; the tools the tests run stay -O3.
-# The input check and the image segmentation that ends with it, compiled
-# once for every unit (test_support.h), with the units' flags.
+# The image segmentation, compiled once for every unit (test_support.h),
+# with the units' flags; the input check is rd_read_surface (CMakeLists.txt).
 set(RD_TEST_DEFINITIONS
   RD_DATA_DIR="${RD_DATA_DIR}"
   RD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   RD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_library(rd_test_support STATIC support/surface_input.cpp ${PROJECT_SOURCE_DIR}/examples/cli/read_surface.cpp)
-target_link_libraries(rd_test_support PUBLIC RevisedDelaunay::RevisedDelaunay)
+add_library(rd_test_support STATIC support/surface_input.cpp)
+target_link_libraries(rd_test_support PUBLIC RevisedDelaunay::RevisedDelaunay rd_read_surface)
 target_compile_options(rd_test_support PRIVATE ${RD_WARNINGS} -UNDEBUG -O2)
 target_compile_definitions(rd_test_support PRIVATE ${RD_TEST_DEFINITIONS})
 file(GLOB RD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

@@ -1,6 +1,7 @@
 // Shared by the tests: CGAL's sample surfaces, read (and checked) once per run.
-// The input check (read_surface.h) is compiled once for every test unit: it
-// took about 40 s of each unit's compile time (session 20).
+// The input check (read_surface.h) is compiled once for every test unit and
+// tool (rd_read_surface): it took about 40 s of each unit's compile time
+// (session 20).
 #ifndef REVISED_DELAUNAY_TEST_SUPPORT_H
 #define REVISED_DELAUNAY_TEST_SUPPORT_H
 
@@ -20,7 +21,7 @@
 namespace rd_test {
 
 /// `RevisedDelaunay::read_surface` and `prepare_surface`, as the tools have
-/// them (examples/cli/read_surface.cpp, compiled again with the tests' flags).
+/// them (examples/cli/read_surface.cpp, with assertions on).
 using rd_cli::prepare_surface;
 using rd_cli::read_surface;
 

@@ -33,6 +33,7 @@
 #include <sstream>
 #include <utility>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -139,7 +140,8 @@ struct Edge_length_summary
   double mean = 0, median = 0, max = 0;
 };
 
-inline Edge_length_summary edge_length_summary(const Surface_mesh_3& tm)
+template <class TriangleMesh>
+Edge_length_summary edge_length_summary(const TriangleMesh& tm)
 {
   std::vector<double> l;
   l.reserve(tm.number_of_edges());
@@ -160,7 +162,8 @@ inline Edge_length_summary edge_length_summary(const Surface_mesh_3& tm)
 
 /// Empty if `tm` is a closed, manifold, outward-oriented triangle surface
 /// without self-intersection; otherwise what is wrong with it.
-inline std::string surface_defect(const Surface_mesh_3& tm)
+template <class TriangleMesh>
+std::string surface_defect(const TriangleMesh& tm)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   if(!CGAL::is_valid_polygon_mesh(tm) || !CGAL::is_triangle_mesh(tm))
@@ -343,8 +346,9 @@ inline std::string format_length(double x)
  * edge endpoints). Returns the number of vertices moved, or -1 if
  * intersections remain after the allotted sweeps.
  */
-inline long pull_toward_midpoints(Surface_mesh_3& tm,
-                                  const std::vector<std::array<Surface_mesh_3::Vertex_index, 3>>& parents)
+template <class TriangleMesh>
+long pull_toward_midpoints(TriangleMesh& tm,
+                           const std::vector<std::array<Surface_mesh_3::Vertex_index, 3>>& parents)
 {
   using Vertex = Surface_mesh_3::Vertex_index;
   constexpr std::size_t none = std::size_t(-1);
@@ -386,8 +390,9 @@ inline long pull_toward_midpoints(Surface_mesh_3& tm,
 
 /// Adaptive butterfly rounds until no edge is longer than `target`. Returns
 /// the number of rounds done.
-inline int refine_surface(Surface_mesh_3& tm, double target, const Surface_optimization_options& options,
-                          std::vector<std::string>& notices)
+template <class TriangleMesh>
+int refine_surface(TriangleMesh& tm, double target, const Surface_optimization_options& options,
+                   std::vector<std::string>& notices)
 {
   const double t2 = target * target;
   const Surface_kernel gt;
@@ -436,7 +441,8 @@ inline int refine_surface(Surface_mesh_3& tm, double target, const Surface_optim
 }
 
 /// Largest angle of face `f`, degrees.
-inline double largest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index f)
+template <class TriangleMesh>
+double largest_angle(const TriangleMesh& tm, Surface_mesh_3::Face_index f)
 {
   std::array<Surface_mesh_3::Point, 3> p;
   int i = 0;
@@ -458,7 +464,8 @@ constexpr double cap_angle = 150.0;
  * there, so no tet mesh keeping the surface has a smaller-angled tet than
  * this bound allows (scripts/dihedral_bound.py computes the same).
  */
-inline double smallest_interior_angle(const Surface_mesh_3& tm)
+template <class TriangleMesh>
+double smallest_interior_angle(const TriangleMesh& tm)
 {
   using Vector = Surface_mesh_3::Point::R::Vector_3;
   double smallest = 360;
@@ -499,7 +506,8 @@ struct Result_bar
   double fold = 0;
 };
 
-inline Result_bar result_bar(const Surface_mesh_3& input, double max_volume_change)
+template <class TriangleMesh>
+Result_bar result_bar(const TriangleMesh& input, double max_volume_change)
 {
   return {CGAL::to_double(CGAL::Polygon_mesh_processing::volume(input)), max_volume_change,
           std::min(15.0, smallest_interior_angle(input))};
@@ -512,7 +520,8 @@ inline Result_bar result_bar(const Surface_mesh_3& input, double max_volume_chan
  * fold is a sliver: at g = 20 a remeshed femur had a 1.95 degree fold,
  * which held its tet mesh at 1.77 degrees).
  */
-inline std::string result_defect(const Surface_mesh_3& result, const Result_bar& bar)
+template <class TriangleMesh>
+std::string result_defect(const TriangleMesh& result, const Result_bar& bar)
 {
   std::string defect = surface_defect(result);
   if(defect.empty())
@@ -534,8 +543,9 @@ inline std::string result_defect(const Surface_mesh_3& result, const Result_bar&
 /// Lindstrom-Turk placement keeps volume and shape best; if its result is not
 /// sound the midpoint placement (which stays on the surface) is tried, then
 /// gentler thresholds. Returns false (and leaves `tm` alone) if all fail.
-inline bool simplify_surface(Surface_mesh_3& tm, double threshold, double max_volume_change,
-                             std::vector<std::string>& notices)
+template <class TriangleMesh>
+bool simplify_surface(TriangleMesh& tm, double threshold, double max_volume_change,
+                      std::vector<std::string>& notices)
 {
   namespace SMS = CGAL::Surface_mesh_simplification;
   const Result_bar bar = result_bar(tm, max_volume_change);
@@ -575,8 +585,9 @@ inline bool simplify_surface(Surface_mesh_3& tm, double threshold, double max_vo
 /// degrees, or under the input's smallest if that is smaller: every tet at
 /// the fold would be a sliver), shorter edges are tried (x 0.7, up to 4
 /// times). Returns the edge length used, 0 (and `tm` left alone) if all fail.
-inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, double max_volume_change,
-                             std::size_t max_faces, std::vector<std::string>& notices)
+template <class TriangleMesh>
+double remesh_surface(TriangleMesh& tm, double target, int iterations, double max_volume_change,
+                      std::size_t max_faces, std::vector<std::string>& notices)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   const Result_bar bar = result_bar(tm, max_volume_change);
@@ -642,9 +653,12 @@ inline double remesh_surface(Surface_mesh_3& tm, double target, int iterations, 
  * \throws Input_error (`invalid_parameter`) for a non-positive target or
  * ratios out of order, (`not_closed`) for a surface with a border.
  */
-inline Surface_mesh_3 optimize_surface_3(const Surface_mesh_3& input, const Surface_optimization_options& options,
-                                         Surface_optimization_report* report = nullptr)
+template <class TriangleMesh>
+Surface_mesh_3 optimize_surface_3(const TriangleMesh& input, const Surface_optimization_options& options,
+                                  Surface_optimization_report* report = nullptr)
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<TriangleMesh, Surface_mesh_3>::value, "optimize_surface_3() takes a Surface_mesh_3");
   CGAL::Real_timer timer;
   timer.start();
   Surface_optimization_report local;

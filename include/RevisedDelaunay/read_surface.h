@@ -42,6 +42,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -329,10 +330,11 @@ struct Reversal_counter : CGAL::Polygon_mesh_processing::Default_orientation_vis
 };
 
 /*! \brief Fills every hole of `sm`; records what it did in `report`. */
-inline void fill_holes(Surface_mesh_3& sm, const std::string& label, Surface_input_report& report)
+template <class TriangleMesh>
+void fill_holes(TriangleMesh& sm, const std::string& label, Surface_input_report& report)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
-  using halfedge_descriptor = Surface_mesh_3::Halfedge_index;
+  using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
   std::vector<halfedge_descriptor> cycles;
   PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
   std::size_t hole_number = 0;
@@ -346,8 +348,8 @@ inline void fill_holes(Surface_mesh_3& sm, const std::string& label, Surface_inp
       ++length;
     }
     const std::size_t start = std::size_t(target(h, sm));
-    std::vector<Surface_mesh_3::Face_index> new_faces;
-    std::vector<Surface_mesh_3::Vertex_index> new_vertices;
+    std::vector<typename boost::graph_traits<TriangleMesh>::face_descriptor> new_faces;
+    std::vector<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> new_vertices;
     const bool faired = std::get<0>(PMP::triangulate_refine_and_fair_hole(
       sm, h, std::back_inserter(new_faces), std::back_inserter(new_vertices)));
     std::string how = "triangulated, refined and faired";
@@ -541,10 +543,13 @@ Surface_mesh_3 prepare_from_soup(PointRange& points, PolygonRange& polygons,
  *  \throws Input_error naming the first problem found: empty, non-finite,
  *  degenerate faces, non-manifold, not closed, self-intersecting, overlapping
  *  components. */
-inline void check_and_prepare_surface(Surface_mesh_3& sm, const Surface_input_options& options = {},
-                                      Surface_input_report* report = nullptr,
-                                      const std::string& name = "input")
+template <class SurfaceMesh>
+void check_and_prepare_surface(SurfaceMesh& sm, const Surface_input_options& options = {},
+                               Surface_input_report* report = nullptr,
+                               const std::string& name = "input")
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<SurfaceMesh, Surface_mesh_3>::value, "check_and_prepare_surface() takes a Surface_mesh_3");
   Surface_input_report local;
   Surface_input_report& r = report ? *report : local;
   r = Surface_input_report{};
@@ -560,9 +565,12 @@ inline void check_and_prepare_surface(Surface_mesh_3& sm, const Surface_input_op
  *  `check_and_prepare_surface()` does.
  *  \throws Input_error: `missing_file`, `unknown_format`, `empty_input`,
  *  `unreadable_file`, `non_finite_coordinates`, then the kinds of the checks. */
-inline Surface_mesh_3 read_surface(const std::string& path, const Surface_input_options& options = {},
-                                   Surface_input_report* report = nullptr)
+template <class SurfaceMesh = Surface_mesh_3>
+SurfaceMesh read_surface(const std::string& path, const Surface_input_options& options = {},
+                         Surface_input_report* report = nullptr)
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<SurfaceMesh, Surface_mesh_3>::value, "read_surface() takes a Surface_mesh_3");
   Surface_input_report local;
   Surface_input_report& r = report ? *report : local;
   r = Surface_input_report{};

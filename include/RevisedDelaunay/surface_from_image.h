@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -114,8 +115,9 @@ struct Organ
   double depth = 0; // distance from the seed's centre to the outside
 };
 
-inline Organ prepare_organ(const Voxel_image_3& image, const Image_segmentation_options& o,
-                           Image_segmentation_report& r)
+template <class Image>
+Organ prepare_organ(const Image& image, const Image_segmentation_options& o,
+                    Image_segmentation_report& r)
 {
   const bool balloon = o.method != "marching";
   const int modes = int(bool(o.label)) + int(bool(o.threshold)) + int(bool(o.window));
@@ -202,7 +204,8 @@ inline Organ prepare_organ(const Voxel_image_3& image, const Image_segmentation_
   return organ;
 }
 
-inline double default_edge_length(const Voxel_image_3& image, const std::string& method)
+template <class Image>
+double default_edge_length(const Image& image, const std::string& method)
 {
   return (method == "marching" ? 1.25 : 2.0) * (image.spacing[0] + image.spacing[1] + image.spacing[2]) / 3.0;
 }
@@ -226,8 +229,9 @@ inline std::string balloon_cannot(const Organ& organ, const Image_segmentation_o
  * The method "auto" stands for: the balloon if the organ is genus 0 and
  * thick enough for the balloon's smoothing, else marching (with a notice).
  */
-inline std::string resolve_method(const Voxel_image_3& image, const Image_segmentation_options& o,
-                                  std::vector<std::string>& notices)
+template <class Image>
+std::string resolve_method(const Image& image, const Image_segmentation_options& o,
+                           std::vector<std::string>& notices)
 {
   if(o.method != "auto")
     return o.method;
@@ -257,7 +261,8 @@ inline std::string resolve_method(const Voxel_image_3& image, const Image_segmen
  * (linear subdivision of a surface free of self-intersections is free of
  * them), halfway first, then fully. Returns the number of vertices moved.
  */
-inline std::size_t butterfly_without_self_intersection(Surface_mesh_3& sm)
+template <class TriangleMesh>
+std::size_t butterfly_without_self_intersection(TriangleMesh& sm)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using vertex_descriptor = Surface_mesh_3::Vertex_index;
@@ -505,9 +510,12 @@ Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentatio
 }
 
 /// `segment_image()` without a visitor.
-inline Surface_mesh_3 segment_image(const Voxel_image_3& image, const Image_segmentation_options& options,
-                                    Image_segmentation_report* report = nullptr)
+template <class Image>
+Surface_mesh_3 segment_image(const Image& image, const Image_segmentation_options& options,
+                             Image_segmentation_report* report = nullptr)
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<Image, Voxel_image_3>::value, "segment_image() takes a Voxel_image_3");
   Default_mesher_visitor visitor;
   return segment_image(image, options, report, visitor);
 }
@@ -530,8 +538,11 @@ struct Image_selection_summary
  * one `method = "marching"` starts from, before any component is dropped).
  * \throws Input_error as `segment_image()` does for the selection.
  */
-inline Image_selection_summary summarize_selection(const Voxel_image_3& image, const Image_segmentation_options& options)
+template <class Image>
+Image_selection_summary summarize_selection(const Image& image, const Image_segmentation_options& options)
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<Image, Voxel_image_3>::value, "summarize_selection() takes a Voxel_image_3");
   Image_segmentation_options o = options;
   o.method = "marching";
   Image_segmentation_report r;
@@ -557,8 +568,11 @@ inline Image_selection_summary summarize_selection(const Voxel_image_3& image, c
  * \throws Input_error(`invalid_parameter`) for a gray-level image (give it a
  * threshold instead) or one with more than `max_labels` distinct values.
  */
-inline std::vector<Image_selection_summary> list_labels(const Voxel_image_3& image, std::size_t max_labels = 256)
+template <class Image>
+std::vector<Image_selection_summary> list_labels(const Image& image, std::size_t max_labels = 256)
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<Image, Voxel_image_3>::value, "list_labels() takes a Voxel_image_3");
   if(!image.integral)
     throw Input_error(Input_error_kind::invalid_parameter,
                       image.name + " stores " + image.voxel_type +
@@ -624,11 +638,14 @@ struct Segmentation_measures
  * vertices: a sampled value misses at most `hausdorff_spacing`); 0 skips it (and the volume
  * comparison) and leaves `hausdorff_voxels` and `label_volume` at 0.
  */
-inline Segmentation_measures measure_segmentation(const Surface_mesh_3& surface, const Voxel_image_3& image,
-                                                  const Image_segmentation_options& options,
-                                                  std::size_t hausdorff_samples = 200000,
-                                                  int reference_subdivisions = 3)
+template <class TriangleMesh>
+Segmentation_measures measure_segmentation(const TriangleMesh& surface, const Voxel_image_3& image,
+                                           const Image_segmentation_options& options,
+                                           std::size_t hausdorff_samples = 200000,
+                                           int reference_subdivisions = 3)
 {
+  // A template only so that including this header instantiates nothing.
+  static_assert(std::is_same<TriangleMesh, Surface_mesh_3>::value, "measure_segmentation() takes a Surface_mesh_3");
   namespace PMP = CGAL::Polygon_mesh_processing;
   using K = Surface_kernel;
   Segmentation_measures m;

@@ -129,7 +129,8 @@ struct Balloon_report
 namespace internal {
 
 /// Smallest angle of a triangle of `tm`, degrees.
-inline double smallest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index fd)
+template <class TriangleMesh>
+double smallest_angle(const TriangleMesh& tm, Surface_mesh_3::Face_index fd)
 {
   const auto h = halfedge(fd, tm);
   const Surface_kernel::Point_3 p[3] = {tm.point(source(h, tm)), tm.point(target(h, tm)),
@@ -151,8 +152,9 @@ inline double smallest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_inde
  * self-intersections, so this is the whole test after a local change, at the
  * cost of the changed part (plus one pass over the face boxes).
  */
-inline bool self_intersections_near(const Surface_mesh_3& tm, const std::vector<Surface_mesh_3::Face_index>& changed,
-                                    std::vector<char>& bad)
+template <class TriangleMesh>
+bool self_intersections_near(const TriangleMesh& tm, const std::vector<Surface_mesh_3::Face_index>& changed,
+                             std::vector<char>& bad)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using face_descriptor = Surface_mesh_3::Face_index;
@@ -191,7 +193,8 @@ inline bool self_intersections_near(const Surface_mesh_3& tm, const std::vector<
 }
 
 /// The corners of a face, sorted (so that a rotation of them compares equal).
-inline std::array<Surface_kernel::Point_3, 3> sorted_corners(const Surface_mesh_3& tm, Surface_mesh_3::Face_index fd)
+template <class TriangleMesh>
+std::array<Surface_kernel::Point_3, 3> sorted_corners(const TriangleMesh& tm, Surface_mesh_3::Face_index fd)
 {
   const auto h = halfedge(fd, tm);
   std::array<Surface_kernel::Point_3, 3> c = {
@@ -253,7 +256,8 @@ private:
  * the changed faces: `tm` is free of self-intersections on entry). Returns the
  * number of triangles still under `min_angle`.
  */
-inline std::size_t improve_triangle_shapes(Surface_mesh_3& tm, double min_angle, double collapse_length)
+template <class TriangleMesh>
+std::size_t improve_triangle_shapes(TriangleMesh& tm, double min_angle, double collapse_length)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using face_descriptor = Surface_mesh_3::Face_index;
@@ -686,8 +690,9 @@ struct Voxel_surface_tree
  * pulled (where the surface changed); when they find nothing, a search of
  * everything confirms it, so that the counts after are over everything then.
  */
-inline Boundary_pull_report pull_to_label_boundary(Surface_mesh_3& tm, const Label_volume& v, double distance,
-                                                   int rounds, double fine_length, double min_angle)
+template <class TriangleMesh>
+Boundary_pull_report pull_to_label_boundary(TriangleMesh& tm, const Label_volume& v, double distance,
+                                            int rounds, double fine_length, double min_angle)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using K = Surface_kernel;

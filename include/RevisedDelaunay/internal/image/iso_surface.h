@@ -224,7 +224,8 @@ struct Iso_surface_report
  * small is a cavity filled), the largest one excepted (a tiny organ is still
  * an organ). Every other component is kept, whatever its genus or nesting.
  */
-inline Surface_mesh_3 iso_surface(const Label_volume& v, double min_component_voxels, Iso_surface_report& report)
+template <class Volume>
+Surface_mesh_3 iso_surface(const Volume& v, double min_component_voxels, Iso_surface_report& report)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   std::vector<Volume_kernel::Point_3> points;
@@ -321,7 +322,8 @@ inline Surface_kernel::Point_3 project_point_to_level(Surface_kernel::Point_3 p,
 }
 
 /// Every vertex of `sm` onto the level (project_point_to_level()); returns the largest remaining distance, voxels.
-inline double project_to_level(Surface_mesh_3& sm, const Field_sampler& f, double level)
+template <class TriangleMesh>
+double project_to_level(TriangleMesh& sm, const Field_sampler& f, double level)
 {
   double worst = 0, d = 0;
   for(auto vd : vertices(sm))
@@ -333,7 +335,8 @@ inline double project_to_level(Surface_mesh_3& sm, const Field_sampler& f, doubl
 }
 
 /// The largest |f - level| / |grad f| over the vertices of `sm`, in voxels, nothing moved.
-inline double level_distance(const Surface_mesh_3& sm, const Field_sampler& f, double level)
+template <class TriangleMesh>
+double level_distance(const TriangleMesh& sm, const Field_sampler& f, double level)
 {
   const Label_volume& v = f.volume();
   double worst = 0;
@@ -370,7 +373,8 @@ struct Level_projection
  * `PMP::isotropic_remeshing()` is not pinched at a vertex (its border walk
  * assumes it). The complement then has the same property.
  */
-inline void unpinch_face_set(const Surface_mesh_3& tm, std::vector<char>& in)
+template <class TriangleMesh>
+void unpinch_face_set(const TriangleMesh& tm, std::vector<char>& in)
 {
   for(bool changed = true; changed;)
   {
@@ -408,8 +412,9 @@ inline void unpinch_face_set(const Surface_mesh_3& tm, std::vector<char>& in)
  * round gives an embedded surface, `sm` keeps its triangles, its vertices
  * projected. Returns whether a remeshing was kept.
  */
-inline bool remesh_iso_surface(Surface_mesh_3& sm, const Label_volume& v, double edge_length, int iterations,
-                               int rounds, Iso_surface_report& report)
+template <class TriangleMesh>
+bool remesh_iso_surface(TriangleMesh& sm, const Label_volume& v, double edge_length, int iterations,
+                        int rounds, Iso_surface_report& report)
 {
   namespace PMP = CGAL::Polygon_mesh_processing;
   using face_descriptor = Surface_mesh_3::Face_index;

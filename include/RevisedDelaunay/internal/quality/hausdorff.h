@@ -134,8 +134,9 @@ struct Soup_elements
  * until the count fits `max_samples`; at s = the longest edge only the
  * vertices remain, and that is the coarsest sampling.
  */
-inline std::vector<Hausdorff_kernel::Point_3> sample(const std::vector<Hausdorff_triangle>& soup,
-                                                     const Hausdorff_options& options, double& spacing_out)
+template <class TriangleRange>
+std::vector<Hausdorff_kernel::Point_3> sample(const TriangleRange& soup,
+                                              const Hausdorff_options& options, double& spacing_out)
 {
   std::vector<Hausdorff_kernel::Point_3> out;
   spacing_out = 0;
@@ -185,8 +186,9 @@ inline std::vector<Hausdorff_kernel::Point_3> sample(const std::vector<Hausdorff
 
 // Largest distance from the samples to the soup, or NaN if the soup has no
 // non-degenerate triangle (the AABB tree of CGAL needs proper triangles).
-inline double one_sided(const std::vector<Hausdorff_kernel::Point_3>& samples,
-                        const std::vector<Hausdorff_triangle>& soup)
+template <class TriangleRange>
+double one_sided(const std::vector<Hausdorff_kernel::Point_3>& samples,
+                 const TriangleRange& soup)
 {
   if(samples.empty())
     return 0;
@@ -234,9 +236,10 @@ inline double one_sided(const std::vector<Hausdorff_kernel::Point_3>& samples,
  * spacing derived from the options, the soups' areas and longest edges only.
  * Cost: O((samples_a + samples_b) log n) after two AABB tree builds.
  */
-inline Hausdorff_result approximate_hausdorff_distance(const std::vector<Hausdorff_triangle>& a,
-                                                       const std::vector<Hausdorff_triangle>& b,
-                                                       const Hausdorff_options& options = {})
+template <class TriangleRange>
+Hausdorff_result approximate_hausdorff_distance(const TriangleRange& a,
+                                                const std::vector<Hausdorff_triangle>& b,
+                                                const Hausdorff_options& options = {})
 {
   Hausdorff_result r;
   const auto sa = hd::sample(a, options, r.spacing_a);

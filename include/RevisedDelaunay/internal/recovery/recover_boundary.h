@@ -21,10 +21,6 @@
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
-#include <set>
-#ifdef RD_DEBUG_RECOVERY
-#include <cstdio>
-#endif
 
 namespace RevisedDelaunay {
 namespace internal {
@@ -211,31 +207,6 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
       if(!added)
         break;
     }
-#ifdef RD_DEBUG_RECOVERY
-    for(const auto& e : missing_edges())
-    {
-      const Segment_crossing x = edges.first_crossing(e[0], e[1]);
-      std::vector<Index> cav;
-      edges.segment_cavity(e[0], e[1], cav);
-      std::fprintf(stderr, "edge %u %u (surface %u %u) crossing %d cells %zu tries %d\n", e[0], e[1], kind[e[0]],
-                   kind[e[1]], int(x.kind), cav.size(), attempts[edge_key(e[0], e[1])]);
-      for(Index c : cav) { const auto& t = ws.mesh().cells[c]; std::fprintf(stderr, "  cav cell %u: %u %u %u %u orient %d\n", c, t[0], t[1], t[2], t[3], int(ws.orient(t[0],t[1],t[2],t[3]))); }
-      std::fprintf(stderr, "  first crossing cell %u face %d u %u w %u\n", x.cell, x.face, x.u, x.w);
-      for(Index apex : {e[0], e[1]}) {
-        std::set<std::vector<Index>> faces;
-        std::vector<std::array<Index,3>> outer;
-        for(Index c : cav) for(int i = 0; i < 4; ++i) { Index nb = ws.mesh().neighbors[c][i]; if(nb != no_index && std::find(cav.begin(), cav.end(), nb) != cav.end()) continue;
-          const auto& t = ws.mesh().cells[c]; Index f0 = t[outward_facet[i][0]], f1 = t[outward_facet[i][1]], f2 = t[outward_facet[i][2]];
-          if(f0 == apex || f1 == apex || f2 == apex) continue;
-          std::fprintf(stderr, "   apex %u face %u %u %u (in from cell: orient(f1,f0,f2,apex)) = %d\n", apex, f0, f1, f2, int(ws.orient(f1, f0, f2, apex))); }
-      }
-    }
-    for(Index f : missing_facets_now())
-      std::fprintf(stderr, "facet %u %u %u (surface %u %u %u) edges %d%d%d\n", surface[f][0], surface[f][1],
-                   surface[f][2], kind[surface[f][0]], kind[surface[f][1]], kind[surface[f][2]],
-                   int(ws.has_edge(surface[f][0], surface[f][1])), int(ws.has_edge(surface[f][1], surface[f][2])),
-                   int(ws.has_edge(surface[f][2], surface[f][0])));
-#endif
     if(first)
       report.edges_still_missing = missing_edges().size();
     return missing_facets_now();
@@ -276,10 +247,6 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
       if(missing.empty() || missing.size() > diverged)
         break;
       ++report.split_passes;
-#ifdef RD_DEBUG_RECOVERY
-      std::fprintf(stderr, "split pass %d: %zu pieces missing, %zu points on the surface\n", pass, missing.size(),
-                   surface.inserted());
-#endif
       bool split = false;
       std::vector<std::uint64_t> cut;
       for(Index f : missing)
@@ -300,17 +267,11 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
           }
       std::sort(cut.begin(), cut.end());
       cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
-      std::size_t failed = 0;
       for(std::uint64_t e : cut)
         if(surface.inserted() < budget)
         {
-          const bool ok = surface.split_edge(Index(e >> 32), Index(e & 0xFFFFFFFFu));
-          failed += !ok;
-          split = ok || split;
+          split = surface.split_edge(Index(e >> 32), Index(e & 0xFFFFFFFFu)) || split;
         }
-#ifdef RD_DEBUG_RECOVERY
-      std::fprintf(stderr, "  %zu edges to split, %zu failed\n", cut.size(), failed);
-#endif
       // Pieces whose edges are all there but which no fill makes: at their
       // centroid, in the same pass.
       for(Index f : missing)
@@ -322,9 +283,6 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
     }
     report.surface_points = surface.inserted();
     report.surface_points_left = surface.suppress_all();
-#ifdef RD_DEBUG_RECOVERY
-    std::fprintf(stderr, "surface points: %zu put, %zu left\n", report.surface_points, report.surface_points_left);
-#endif
     surface.release(hard_faces, hard_edges);
   }
   missing = missing_facets(m, [&]() {
