@@ -171,11 +171,14 @@ namespace internal {
 namespace simulation {
 
 // y = S K S x with S = M^-1/2: the symmetric form of M^-1 K for Spectra.
+// (This class and the next are templates only so that including the header
+// instantiates nothing: doc/index.md, "What including a header costs".)
+template <class SparseMatrix>
 class Mass_scaled_product
 {
 public:
   using Scalar = double;
-  Mass_scaled_product(const Sparse_matrix& k, const Eigen::VectorXd& s) : m_k(k), m_s(s) {}
+  Mass_scaled_product(const SparseMatrix& k, const Eigen::VectorXd& s) : m_k(k), m_s(s) {}
   Eigen::Index rows() const { return m_k.rows(); }
   Eigen::Index cols() const { return m_k.cols(); }
   void perform_op(const double* in, double* out) const
@@ -186,21 +189,22 @@ public:
   }
 
 private:
-  const Sparse_matrix& m_k;
+  const SparseMatrix& m_k;
   const Eigen::VectorXd& m_s;
 };
 
 // y = (K - sigma I)^-1 x by a sparse LDL^T factorization (K is SPD once clamped).
+template <class SparseMatrix>
 class Cholesky_shift_solve
 {
 public:
   using Scalar = double;
-  explicit Cholesky_shift_solve(const Sparse_matrix& k) : m_k(k) {}
+  explicit Cholesky_shift_solve(const SparseMatrix& k) : m_k(k) {}
   Eigen::Index rows() const { return m_k.rows(); }
   Eigen::Index cols() const { return m_k.cols(); }
   void set_shift(double sigma)
   {
-    Sparse_matrix a = m_k;
+    SparseMatrix a = m_k;
     if(sigma != 0)
       for(Eigen::Index i = 0; i < a.rows(); ++i)
         a.coeffRef(i, i) -= sigma;
@@ -216,8 +220,8 @@ public:
   bool ok() const { return m_ok; }
 
 private:
-  const Sparse_matrix& m_k;
-  Eigen::SimplicialLDLT<Sparse_matrix> m_solver;
+  const SparseMatrix& m_k;
+  Eigen::SimplicialLDLT<SparseMatrix> m_solver;
   bool m_ok = false;
 };
 
@@ -423,7 +427,7 @@ Simulation_fitness compute_simulation_fitness_3(const Tetrahedral_mesh_3<GT>& me
               Eigen::VectorXd s(Eigen::Index(3 * n));
               for(std::size_t v = 0; v < n; ++v)
                 s.segment<3>(Eigen::Index(3 * v)).setConstant(1 / std::sqrt(mass[v]));
-              sim::Mass_scaled_product op(k, s);
+              sim::Mass_scaled_product<sim::Sparse_matrix> op(k, s);
               Eigen::VectorXd mode;
               r.eigen_converged = sim::largest_eigenpair(op, r.lambda_max, &mode);
               if(!r.eigen_converged)
@@ -515,8 +519,8 @@ Simulation_fitness compute_simulation_fitness_3(const Tetrahedral_mesh_3<GT>& me
           r.stiffness_lambda_max = top;
         if(m < 2)
           return;
-        sim::Cholesky_shift_solve inverse(kc);
-        Spectra::SymEigsShiftSolver<sim::Cholesky_shift_solve> eigs(inverse, 1, std::min<Eigen::Index>(m, 20), 0.0);
+        sim::Cholesky_shift_solve<sim::Sparse_matrix> inverse(kc);
+        Spectra::SymEigsShiftSolver<sim::Cholesky_shift_solve<sim::Sparse_matrix>> eigs(inverse, 1, std::min<Eigen::Index>(m, 20), 0.0);
         if(!inverse.ok())
           return;
         eigs.init();

@@ -88,32 +88,34 @@ inline Matrix12d element_stiffness(const Linear_tet& t, const Lame_parameters& m
  * so that K_e = V B^T D B has the nonzero eigenvalues of the 6x6
  * V D^1/2 B B^T D^1/2: one small symmetric eigenproblem per element.
  */
-inline Matrix6d elasticity_root(const Lame_parameters& m)
+template <class Matrix = Matrix6d> // a template so that including the header instantiates nothing
+Matrix elasticity_root(const Lame_parameters& m)
 {
-  Matrix6d d = Matrix6d::Zero();
-  d.topLeftCorner<3, 3>().setConstant(m.lambda);
+  Matrix d = Matrix::Zero();
+  d.template topLeftCorner<3, 3>().setConstant(m.lambda);
   for(int i = 0; i < 3; ++i)
   {
     d(i, i) += 2 * m.mu;
     d(3 + i, 3 + i) = m.mu;
   }
-  Eigen::SelfAdjointEigenSolver<Matrix6d> es(d);
+  Eigen::SelfAdjointEigenSolver<Matrix> es(d);
   return es.eigenvectors() * es.eigenvalues().cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
 }
 
 /// The largest eigenvalue of the element stiffness K_e.
-inline double element_stiffness_max_eigenvalue(const Linear_tet& t, const Matrix6d& root)
+template <class Matrix>
+double element_stiffness_max_eigenvalue(const Linear_tet& t, const Matrix& root)
 {
   // B B^T in Voigt order (xx, yy, zz, yz, xz, xy), summed over the nodes.
-  Matrix6d g = Matrix6d::Zero();
+  Matrix g = Matrix::Zero();
   for(const Eigen::Vector3d& n : t.gradient)
   {
     Eigen::Matrix<double, 6, 3> b;
     b << n.x(), 0, 0, 0, n.y(), 0, 0, 0, n.z(), 0, n.z(), n.y(), n.z(), 0, n.x(), n.y(), n.x(), 0;
     g.noalias() += b * b.transpose();
   }
-  const Matrix6d s = root * g * root;
-  Eigen::SelfAdjointEigenSolver<Matrix6d> es(s, Eigen::EigenvaluesOnly);
+  const Matrix s = root * g * root;
+  Eigen::SelfAdjointEigenSolver<Matrix> es(s, Eigen::EigenvaluesOnly);
   return t.volume * es.eigenvalues()(5);
 }
 
