@@ -140,8 +140,7 @@ struct Edge_length_summary
   double mean = 0, median = 0, max = 0;
 };
 
-template <class TriangleMesh>
-Edge_length_summary edge_length_summary(const TriangleMesh& tm)
+inline Edge_length_summary edge_length_summary(const Surface_mesh_3& tm)
 {
   std::vector<double> l;
   l.reserve(tm.number_of_edges());
@@ -441,8 +440,7 @@ int refine_surface(TriangleMesh& tm, double target, const Surface_optimization_o
 }
 
 /// Largest angle of face `f`, degrees.
-template <class TriangleMesh>
-double largest_angle(const TriangleMesh& tm, Surface_mesh_3::Face_index f)
+inline double largest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index f)
 {
   std::array<Surface_mesh_3::Point, 3> p;
   int i = 0;
@@ -464,8 +462,7 @@ constexpr double cap_angle = 150.0;
  * there, so no tet mesh keeping the surface has a smaller-angled tet than
  * this bound allows (scripts/dihedral_bound.py computes the same).
  */
-template <class TriangleMesh>
-double smallest_interior_angle(const TriangleMesh& tm)
+inline double smallest_interior_angle(const Surface_mesh_3& tm)
 {
   using Vector = Surface_mesh_3::Point::R::Vector_3;
   double smallest = 360;

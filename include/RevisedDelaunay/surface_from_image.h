@@ -204,8 +204,7 @@ Organ prepare_organ(const Image& image, const Image_segmentation_options& o,
   return organ;
 }
 
-template <class Image>
-double default_edge_length(const Image& image, const std::string& method)
+inline double default_edge_length(const Voxel_image_3& image, const std::string& method)
 {
   return (method == "marching" ? 1.25 : 2.0) * (image.spacing[0] + image.spacing[1] + image.spacing[2]) / 3.0;
 }

@@ -129,8 +129,7 @@ struct Balloon_report
 namespace internal {
 
 /// Smallest angle of a triangle of `tm`, degrees.
-template <class TriangleMesh>
-double smallest_angle(const TriangleMesh& tm, Surface_mesh_3::Face_index fd)
+inline double smallest_angle(const Surface_mesh_3& tm, Surface_mesh_3::Face_index fd)
 {
   const auto h = halfedge(fd, tm);
   const Surface_kernel::Point_3 p[3] = {tm.point(source(h, tm)), tm.point(target(h, tm)),
@@ -193,8 +192,7 @@ bool self_intersections_near(const TriangleMesh& tm, const std::vector<Surface_m
 }
 
 /// The corners of a face, sorted (so that a rotation of them compares equal).
-template <class TriangleMesh>
-std::array<Surface_kernel::Point_3, 3> sorted_corners(const TriangleMesh& tm, Surface_mesh_3::Face_index fd)
+inline std::array<Surface_kernel::Point_3, 3> sorted_corners(const Surface_mesh_3& tm, Surface_mesh_3::Face_index fd)
 {
   const auto h = halfedge(fd, tm);
   std::array<Surface_kernel::Point_3, 3> c = {
