@@ -34,11 +34,23 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 
 namespace {
 
+// One directory per process (ctest runs each test in its own), removed when
+// the process ends so that runs leave nothing in /tmp.
+struct Scratch_dir
+{
+  fs::path path = fs::temp_directory_path() / ("rd_image_test_" + std::to_string(::getpid()));
+  ~Scratch_dir()
+  {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+};
+
 fs::path scratch_dir()
 {
-  const fs::path d = fs::temp_directory_path() / ("rd_image_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  static const Scratch_dir d;
+  fs::create_directories(d.path);
+  return d.path;
 }
 
 /// A labelled image: `label` inside the ellipsoid of semi-axes `axes` centred

@@ -125,6 +125,9 @@ struct Sliver_elimination_report
   std::size_t secured_pushes = 0;  ///< new stars given to boundary vertices whose push left a tet inverted (Sliver_options::secure_boundary_pushes; one per vertex and round)
   std::size_t unsecured_pushes = 0; ///< boundary vertices whose push (one ring free) still leaves a tet inverted at the end
   double seconds = 0;
+  /// Where `seconds` went: the flip and move passes, the anchoring, the
+  /// thin ears, the pushes brought back (the rest is setup and counts).
+  double seconds_passes = 0, seconds_anchoring = 0, seconds_ears = 0, seconds_pushes = 0;
   Mesh_status status = Mesh_status::success;
 };
 
@@ -187,12 +190,23 @@ public:
         m_dirty.assign(ws.capacity(), 1);
       }
     }
+    auto lap = [t = std::chrono::steady_clock::now()]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      const double d = std::chrono::duration<double>(now - t).count();
+      t = now;
+      return d;
+    };
+    r.seconds_passes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    lap();
     if(m_options.anchor_boundary_vertices && !cancelled)
       anchor_boundary_vertices(ws, r);
+    r.seconds_anchoring = lap();
     if(m_options.thicken_boundary_ears && !cancelled)
       thicken_ears(ws, r);
+    r.seconds_ears = lap();
     if(m_options.secure_boundary_pushes && !cancelled)
       secure_pushes(ws, r, cancelled);
+    r.seconds_pushes = lap();
     ws.finish();
     summarize(r.min_dihedral_after, r.below_5_after, r.below_10_after, r.marked_after);
     r.status = cancelled ? Mesh_status::cancelled : Mesh_status::success;

@@ -159,6 +159,9 @@ struct Revised_delaunay_report
   /// Boundary vertices whose mass-spring push left a tet inverted, given a
   /// new star, and those still failing (Sliver_options::secure_boundary_pushes).
   std::size_t secured_pushes = 0, unsecured_pushes = 0;
+  /// The sliver step's time by part (Sliver_elimination_report).
+  double sliver_seconds_passes = 0, sliver_seconds_anchoring = 0, sliver_seconds_ears = 0,
+         sliver_seconds_pushes = 0;
   /// Why §3.9 did not run, if it was asked for and skipped.
   std::string slivers_skipped;
 
@@ -201,7 +204,10 @@ struct Revised_delaunay_report
                   " moves, " + s(sliver_collapses) + " collapses, " + s(sliver_steiner_points) + " Steiner points; boundary vertices anchored " +
                   s(anchored_vertices) + ", left with boundary neighbours only " + s(unanchored_vertices) +
                   "; thin ears thickened " + s(thickened_ears) + ", left " + s(thin_ears_left) +
-                  "; pushes secured " + s(secured_pushes) + ", still failing " + s(unsecured_pushes));
+                  "; pushes secured " + s(secured_pushes) + ", still failing " + s(unsecured_pushes) +
+                  "; seconds: passes " + std::to_string(sliver_seconds_passes) + ", anchoring " +
+                  std::to_string(sliver_seconds_anchoring) + ", ears " + std::to_string(sliver_seconds_ears) +
+                  ", pushes " + std::to_string(sliver_seconds_pushes));
     else if(!slivers_skipped.empty())
       l.push_back("slivers: skipped: " + slivers_skipped);
     return l;
@@ -714,6 +720,10 @@ private:
     m_report.thin_ears_left = sr.thin_ears_left;
     m_report.secured_pushes = sr.secured_pushes;
     m_report.unsecured_pushes = sr.unsecured_pushes;
+    m_report.sliver_seconds_passes = sr.seconds_passes;
+    m_report.sliver_seconds_anchoring = sr.seconds_anchoring;
+    m_report.sliver_seconds_ears = sr.seconds_ears;
+    m_report.sliver_seconds_pushes = sr.seconds_pushes;
     tag_boundary();
     m_report.slivers_eliminated = true;
     dihedral_summary(m_mesh, m_report.min_dihedral_after, m_report.below_5_after, m_report.below_10_after);

@@ -15,9 +15,6 @@
 #include <array>
 #include <cmath>
 #include <vector>
-#ifdef RD_DEBUG_RECOVERY
-#include <cstdio>
-#endif
 
 namespace RevisedDelaunay {
 namespace internal {
@@ -92,10 +89,6 @@ public:
           continue;
         if(f.across == no_index || m_ws.is_hard_face(sorted_triple(f.x, f.y, f.z)))
         {
-#ifdef RD_DEBUG_RECOVERY
-          std::fprintf(stderr, "  cone from %u stuck at face %u %u %u (%s, orient %d) region %zu\n", apex, f.x, f.y, f.z,
-                       f.across == no_index ? "open" : "hard", int(m_ws.orient(f.x, f.y, f.z, apex)), region.size());
-#endif
           stuck = true;
           break;
         }
@@ -111,9 +104,6 @@ public:
     const std::vector<Cell> fresh = cone(faces, apex);
     if(!m_ws.replace(region, fresh))
     {
-#ifdef RD_DEBUG_RECOVERY
-      std::fprintf(stderr, "  cone from %u refused by replace, region %zu\n", apex, region.size());
-#endif
       return false;
     }
     ++m_ws.counts().cavities;
@@ -248,10 +238,6 @@ public:
         const Region_face& f = faces[k];
         if(f.across == no_index || m_ws.is_hard_face(sorted_triple(f.x, f.y, f.z)))
         {
-#ifdef RD_DEBUG_RECOVERY
-          std::fprintf(stderr, "  local DT misses %s face %u %u %u, region %zu\n", f.across == no_index ? "open" : "hard",
-                       f.x, f.y, f.z, region.size());
-#endif
           return false;
         }
         grow.push_back(f.across);
@@ -267,9 +253,6 @@ public:
                       (t[0] == (*want)[1] || t[1] == (*want)[1] || t[2] == (*want)[1] || t[3] == (*want)[1]));
       if(!has)
       {
-#ifdef RD_DEBUG_RECOVERY
-        std::fprintf(stderr, "  local DT lacks the edge, region %zu\n", region.size());
-#endif
         return false;
       }
     }

@@ -11,9 +11,6 @@
 #include <algorithm>
 #include <array>
 #include <vector>
-#ifdef RD_DEBUG_RECOVERY
-#include <cstdio>
-#endif
 
 namespace RevisedDelaunay {
 namespace internal {
@@ -86,9 +83,6 @@ bool insert_free_point(Recovery_workspace<GT>& ws, const typename GT::Point_3& p
         seeds.push_back(candidates[k]);
     if(seeds.empty())
     {
-#ifdef RD_DEBUG_RECOVERY
-      std::fprintf(stderr, "  on-face insertion: no cell holds it\n");
-#endif
       return false;
     }
     ws.new_visit();
@@ -105,9 +99,6 @@ bool insert_free_point(Recovery_workspace<GT>& ws, const typename GT::Point_3& p
           continue;
         if(nb == no_index || ws.is_hard_face(m.face(c, i)))
         {
-#ifdef RD_DEBUG_RECOVERY
-          std::fprintf(stderr, "  on-face insertion: on a hard face\n");
-#endif
           return false; // on the mesh's boundary, or on a surface facet
         }
         if(ws.mark(nb))
@@ -157,9 +148,6 @@ bool insert_free_point(Recovery_workspace<GT>& ws, const typename GT::Point_3& p
       {
         if(is_seed(f.cell))
         {
-#ifdef RD_DEBUG_RECOVERY
-          std::fprintf(stderr, "  on-face insertion: a seed (of %zu) does not see a face\n", seeds.size());
-#endif
           return false; // p sits on the boundary itself: a seed cannot go
         }
         bad.push_back(f.cell);
@@ -197,9 +185,6 @@ bool insert_free_point(Recovery_workspace<GT>& ws, const typename GT::Point_3& p
         ++ws.counts().steiner_points;
         return true;
       }
-#ifdef RD_DEBUG_RECOVERY
-      std::fprintf(stderr, "  on-face insertion: cone refused\n");
-#endif
       ws.remove_last_point();
       return false;
     }

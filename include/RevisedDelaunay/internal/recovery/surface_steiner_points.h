@@ -33,13 +33,6 @@
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
-#ifdef RD_DEBUG_RECOVERY
-#include <cstdio>
-// Which check stopped a suppression (numbered in the order of the code).
-#define RD_SUPPRESS_FAIL(why) std::fprintf(stderr, "  suppress %u: fails at check %d\n", p, why)
-#else
-#define RD_SUPPRESS_FAIL(why) (void)0
-#endif
 
 namespace RevisedDelaunay {
 namespace internal {
@@ -128,16 +121,10 @@ public:
         if(insert_free_point(m_ws, P, near, true))
         {
           p = static_cast<Index>(m_ws.mesh().points.size() - 1);
-#ifdef RD_DEBUG_RECOVERY
-          std::fprintf(stderr, "  split %u %u at t %g off %g\n", u, w, t, off);
-#endif
         }
       }
     if(p == no_index)
     {
-#ifdef RD_DEBUG_RECOVERY
-      std::fprintf(stderr, "  split %u %u: no insertion (%zu cells near)\n", u, w, near.size());
-#endif
       return false;
     }
     fix(p);
@@ -426,13 +413,13 @@ private:
     {
       const auto it = m_around.find(p);
       if(it == m_around.end())
-        { RD_SUPPRESS_FAIL(1); return false; }
+        return false;
       for(Index id : it->second)
         if(m_alive[id] && std::find(ids.begin(), ids.end(), id) == ids.end())
           ids.push_back(id);
     }
     if(ids.size() < 3)
-      { RD_SUPPRESS_FAIL(2); return false; }
+      return false;
     std::vector<Triple> fan;
     Face_set separators;
     for(Index id : ids)
@@ -441,7 +428,7 @@ private:
       while(t[0] != p)
         t = Triple{t[1], t[2], t[0]};
       if(!m_ws.has_face(t[0], t[1], t[2]))
-        { RD_SUPPRESS_FAIL(3); return false; }
+        return false;
       fan.push_back(t);
       separators.insert(sorted_triple(t[0], t[1], t[2]));
     }
@@ -477,7 +464,7 @@ private:
       ++sides;
     }
     if(sides != 2)
-      { RD_SUPPRESS_FAIL(4); return false; }
+      return false;
     // Which side is outside the pieces: the apex of a cell on a piece lies
     // over it (outward) or under it.
     int out_side = -1;
@@ -492,11 +479,11 @@ private:
             apex = v;
         const int s = m_ws.orient(t[0], t[1], t[2], apex) == CGAL::POSITIVE ? side[c] : 1 - side[c];
         if(out_side >= 0 && s != out_side)
-          { RD_SUPPRESS_FAIL(5); return false; } // the pieces do not agree: not a surface around p
+          return false; // the pieces do not agree: not a surface around p
         out_side = s;
       }
     if(out_side < 0)
-      { RD_SUPPRESS_FAIL(6); return false; }
+      return false;
     // The push: along the sum of the pieces' outward unit normals.
     double n[3] = {0, 0, 0};
     double reach = std::numeric_limits<double>::infinity();
@@ -516,7 +503,7 @@ private:
     }
     const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if(!(nl > 0) || !(reach > 0) || !std::isfinite(reach))
-      { RD_SUPPRESS_FAIL(7); return false; }
+      return false;
     // The polygons p leaves in its facets: the pieces' far edges (x -> y)
     // of each facet, chained in outward order.
     std::unordered_map<Index, std::vector<std::array<Index, 2>>> by_parent;
@@ -537,7 +524,7 @@ private:
       for(const auto& e : links)
       {
         if(!next.emplace(e[0], e[1]).second)
-          { RD_SUPPRESS_FAIL(8); return false; }
+          return false;
         heads.insert(e[1]);
       }
       Index start = links.front()[0];
@@ -555,11 +542,11 @@ private:
         r.push_back(it->second);
       }
       if(r.size() != links.size() + 1 && r.size() != links.size())
-        { RD_SUPPRESS_FAIL(9); return false; }
+        return false;
       polygons.push_back(r);
     }
     if(polygons.size() > 2)
-      { RD_SUPPRESS_FAIL(10); return false; }
+      return false;
 
     // Take p off the surface for the try; put it back if no push works.
     std::vector<std::uint64_t> spokes;
@@ -615,7 +602,7 @@ private:
       for(std::uint64_t e : spokes)
         m_hard_edges.insert(e);
       m_ws.set_surface_steiner(p, true);
-      { RD_SUPPRESS_FAIL(11); return false; }
+      return false;
     }
     // The facets' new pieces, each triangle in the parent whose polygon it tiles.
     std::size_t next_tri = 0;

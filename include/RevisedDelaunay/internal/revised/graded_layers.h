@@ -121,25 +121,21 @@ std::vector<Point_3> graded_layer_points(const AABB_inside_oracle_3<TriangleMesh
   for(const Point_3& p : existing)
     add(p);
 
-  // The inside test and the facet protection of §3.6 first (one batch: the
-  // filter prepares its protecting radius once), so that a point they drop
-  // never blocks its neighbours; then the depth and the spacing.
-  std::vector<Point_3> points;
-  points.reserve(candidates.size());
-  for(const Candidate& c : candidates)
-    points.push_back(c.p);
-  Radial_filter_counts counts;
-  const std::vector<Point_3> inside = radial_filter(oracle, surface, points, 0.0, protect_scale, counts);
+  // Each candidate in order: kept if no point kept before (the lattice
+  // first) is within its spacing's share, the radial test and the facet
+  // protection of §3.6 pass, and the surface is far enough. The last two
+  // depend on the point alone, so they run only on the candidates the
+  // spacing keeps (most are not: neighbouring vertices' layers overlap),
+  // and the result is the same as filtering every candidate first.
+  const Radial_filter<TriangleMesh, GT> radial(oracle, surface, 0.0, protect_scale);
   std::vector<Point_3> kept;
-  std::size_t next = 0; // radial_filter keeps the order: walk both lists together
   for(const Candidate& c : candidates)
   {
-    if(next == inside.size() || !(inside[next] == c.p))
-      continue;
-    ++next;
     if(near(c.p, options.min_distance_ratio * c.spacing))
       continue;
-    const double d2 = CGAL::to_double(oracle.squared_distance(c.p));
+    double d2 = 0;
+    if(radial(c.p, &d2) != Radial_verdict::kept)
+      continue;
     if(d2 < options.min_depth_ratio * options.min_depth_ratio * c.depth * c.depth)
       continue;
     add(c.p);

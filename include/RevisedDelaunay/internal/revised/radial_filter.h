@@ -7,9 +7,12 @@
 
 #include <CGAL/Bbox_3.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <iterator>
+#include <utility>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -77,13 +80,89 @@ void diametral_ball(const Point_3& a, const Point_3& b, const Point_3& c, std::a
   }
 }
 
+/// What the radial filter says of one point.
+enum class Radial_verdict
+{
+  outside,    ///< not strictly inside (radial test)
+  margin,     ///< inside, but closer than the margin to the surface
+  protection, ///< inside a surface facet's protecting ball
+  kept
+};
+
 /*!
- * The radial test and the margin: keeps the points strictly inside the
- * surface whose distance to it is at least `margin`, and, if
- * `protect_scale > 0`, outside every surface facet's diametral ball scaled by
- * `protect_scale`. A facet whose diametral ball holds no other vertex is a
- * Delaunay face (it is Gabriel), so the protection keeps the interior points
- * from breaking surface facets.
+ * The radial test and the margin, one point at a time: a point is kept when
+ * it is strictly inside the surface, at least `margin` from it and, if
+ * `protect_scale > 0`, outside every surface facet's diametral ball scaled
+ * by `protect_scale`. A facet whose diametral ball holds no other vertex is
+ * a Delaunay face (it is Gabriel), so the protection keeps the interior
+ * points from breaking surface facets. The verdict depends on the point
+ * alone, so a caller may ask only for the points its cheaper tests keep.
+ */
+template <class TriangleMesh, class GT>
+class Radial_filter
+{
+public:
+  using Oracle = AABB_inside_oracle_3<TriangleMesh, GT>;
+
+  Radial_filter(const Oracle& oracle, const TriangleMesh& surface, double margin, double protect_scale)
+    : m_oracle(oracle), m_surface(surface), m_margin2(margin * margin), m_protect2(protect_scale * protect_scale)
+  {
+    // The largest protecting radius, to skip the facet query far from the surface.
+    if(protect_scale > 0)
+      for(auto f : faces(surface))
+        m_max_r2 = std::max(m_max_r2, ball_of(f).second * m_protect2);
+  }
+
+  /// The verdict on `p`; `squared_distance`, if given, gets p's squared
+  /// distance to the surface when the radial test passes.
+  template <class Point_3>
+  Radial_verdict operator()(const Point_3& p, double* squared_distance = nullptr) const
+  {
+    if(m_oracle(p) != CGAL::ON_BOUNDED_SIDE)
+      return Radial_verdict::outside;
+    const double d2 = CGAL::to_double(m_oracle.squared_distance(p));
+    if(squared_distance != nullptr)
+      *squared_distance = d2;
+    if(d2 < m_margin2)
+      return Radial_verdict::margin;
+    if(m_protect2 > 0 && d2 < m_max_r2)
+    {
+      const double r = std::sqrt(m_max_r2);
+      const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y()), z = CGAL::to_double(p.z());
+      m_near.clear();
+      m_oracle.tree().all_intersected_primitives(CGAL::Bbox_3(x - r, y - r, z - r, x + r, y + r, z + r),
+                                                 std::back_inserter(m_near));
+      for(auto f : m_near)
+      {
+        const auto [c, r2] = ball_of(f);
+        const double dx = x - c[0], dy = y - c[1], dz = z - c[2];
+        if(dx * dx + dy * dy + dz * dz < r2 * m_protect2)
+          return Radial_verdict::protection;
+      }
+    }
+    return Radial_verdict::kept;
+  }
+
+private:
+  template <class Face>
+  std::pair<std::array<double, 3>, double> ball_of(Face f) const
+  {
+    auto h = halfedge(f, m_surface);
+    std::pair<std::array<double, 3>, double> b;
+    diametral_ball(m_surface.point(source(h, m_surface)), m_surface.point(target(h, m_surface)),
+                   m_surface.point(target(next(h, m_surface), m_surface)), b.first, b.second);
+    return b;
+  }
+
+  const Oracle& m_oracle;
+  const TriangleMesh& m_surface;
+  double m_margin2, m_protect2;
+  double m_max_r2 = 0;
+  mutable std::vector<typename Oracle::Primitive::Id> m_near; // scratch
+};
+
+/*!
+ * `Radial_filter` on every point of `points`, with the counts.
  * Returns the kept points in their input order.
  */
 template <class TriangleMesh, class GT, class Point_3>
@@ -93,65 +172,27 @@ std::vector<Point_3> radial_filter(const AABB_inside_oracle_3<TriangleMesh, GT>&
 {
   counts = Radial_filter_counts();
   counts.preset = points.size();
+  const Radial_filter<TriangleMesh, GT> filter(oracle, surface, margin, protect_scale);
   std::vector<Point_3> kept;
-  const double margin2 = margin * margin;
-  // Largest protecting radius, to skip the facet query far from the surface.
-  double max_r2 = 0;
-  if(protect_scale > 0)
-    for(auto f : faces(surface))
-    {
-      auto h = halfedge(f, surface);
-      std::array<double, 3> c;
-      double r2;
-      diametral_ball(surface.point(source(h, surface)), surface.point(target(h, surface)),
-                     surface.point(target(next(h, surface), surface)), c, r2);
-      max_r2 = std::max(max_r2, r2 * protect_scale * protect_scale);
-    }
-  std::vector<typename AABB_inside_oracle_3<TriangleMesh, GT>::Primitive::Id> near;
   for(const Point_3& p : points)
-  {
-    if(oracle(p) != CGAL::ON_BOUNDED_SIDE)
+    switch(filter(p))
     {
+    case Radial_verdict::outside:
       ++counts.outside;
-      continue;
-    }
-    ++counts.inside;
-    const double d2 = CGAL::to_double(oracle.squared_distance(p));
-    if(d2 < margin2)
-    {
+      break;
+    case Radial_verdict::margin:
+      ++counts.inside;
       ++counts.margin;
-      continue;
-    }
-    bool protected_ball = false;
-    if(protect_scale > 0 && d2 < max_r2)
-    {
-      const double r = std::sqrt(max_r2);
-      const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y()), z = CGAL::to_double(p.z());
-      near.clear();
-      oracle.tree().all_intersected_primitives(CGAL::Bbox_3(x - r, y - r, z - r, x + r, y + r, z + r),
-                                               std::back_inserter(near));
-      for(auto f : near)
-      {
-        auto h = halfedge(f, surface);
-        std::array<double, 3> c;
-        double r2;
-        diametral_ball(surface.point(source(h, surface)), surface.point(target(h, surface)),
-                       surface.point(target(next(h, surface), surface)), c, r2);
-        const double dx = x - c[0], dy = y - c[1], dz = z - c[2];
-        if(dx * dx + dy * dy + dz * dz < r2 * protect_scale * protect_scale)
-        {
-          protected_ball = true;
-          break;
-        }
-      }
-    }
-    if(protected_ball)
-    {
+      break;
+    case Radial_verdict::protection:
+      ++counts.inside;
       ++counts.protection;
-      continue;
+      break;
+    case Radial_verdict::kept:
+      ++counts.inside;
+      kept.push_back(p);
+      break;
     }
-    kept.push_back(p);
-  }
   counts.kept = kept.size();
   return kept;
 }
