@@ -21,7 +21,8 @@ namespace internal {
 /*!
  * Pushes boundary vertex `v` as the fitness check does (inward along
  * `inward` by `depth_fraction` of its shortest edge, held, released), with
- * one ring of vertices free and the next one held. `cells` must hold the
+ * one ring of vertices free and the next one held, at rest at 1e-4 of the
+ * shortest spring (the fitness check: 1e-6). `cells` must hold the
  * whole star of `v` and of each of its neighbours (global vertex indices);
  * `position(u)` gives a vertex's point. The push is scale free (a spring's
  * stiffness is its length, masses are volumes, the step follows both), so
@@ -58,6 +59,12 @@ bool push_leaves_inverted(Index v, const Eigen::Vector3d& inward, const std::vec
   prm.young_modulus = 1;
   prm.rings = 1;
   prm.stop_if_held_unfolded = true;
+  // At rest a hundred times sooner than the fitness check's 1e-6: the test
+  // asks only whether a tet is left inverted. On 41 of 47 CGAL inputs at
+  // g = 20 the meshes are the same bits and on the other 6 their angle
+  // counts barely move, for half the step's time on femur
+  // (doc/benchmarks.md, section 8). At 1e-3 femur's mesh changes.
+  prm.rest_tolerance = 1e-4;
   sim::Push_outcome out = sim::push_vertex(local(v), inward, x, mass, g, local_cells, prm);
   if(inverted != nullptr)
     *inverted = out.inverted;
