@@ -125,8 +125,9 @@ struct Sliver_elimination_report
   std::size_t secured_pushes = 0;  ///< new stars given to boundary vertices whose push left a tet inverted (Sliver_options::secure_boundary_pushes; one per vertex and round)
   std::size_t unsecured_pushes = 0; ///< boundary vertices whose push (one ring free) still leaves a tet inverted at the end
   double seconds = 0;
-  /// Where `seconds` went: the flip and move passes, the anchoring, the
-  /// thin ears, the pushes brought back (the rest is setup and counts).
+  /// Where `seconds` went: from the start through the flip and move passes
+  /// (the setup and the first counts included), the anchoring, the thin
+  /// ears, the pushes brought back (the rest: the last counts).
   double seconds_passes = 0, seconds_anchoring = 0, seconds_ears = 0, seconds_pushes = 0;
   Mesh_status status = Mesh_status::success;
 };
