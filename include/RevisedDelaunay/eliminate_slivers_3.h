@@ -191,14 +191,13 @@ public:
         m_dirty.assign(ws.capacity(), 1);
       }
     }
-    auto lap = [t = std::chrono::steady_clock::now()]() mutable {
+    auto lap = [t = start]() mutable { // seconds since the last lap
       const auto now = std::chrono::steady_clock::now();
       const double d = std::chrono::duration<double>(now - t).count();
       t = now;
       return d;
     };
-    r.seconds_passes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    lap();
+    r.seconds_passes = lap();
     if(m_options.anchor_boundary_vertices && !cancelled)
       anchor_boundary_vertices(ws, r);
     r.seconds_anchoring = lap();

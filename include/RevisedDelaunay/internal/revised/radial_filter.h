@@ -111,6 +111,7 @@ public:
     if(protect_scale > 0)
       for(auto f : faces(surface))
         m_max_r2 = std::max(m_max_r2, ball_of(f).second * m_protect2);
+    m_max_r = std::sqrt(m_max_r2);
   }
 
   /// The verdict on `p`; `squared_distance`, if given, gets p's squared
@@ -127,7 +128,7 @@ public:
       return Radial_verdict::margin;
     if(m_protect2 > 0 && d2 < m_max_r2)
     {
-      const double r = std::sqrt(m_max_r2);
+      const double r = m_max_r;
       const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y()), z = CGAL::to_double(p.z());
       m_near.clear();
       m_oracle.tree().all_intersected_primitives(CGAL::Bbox_3(x - r, y - r, z - r, x + r, y + r, z + r),
@@ -157,7 +158,7 @@ private:
   const Oracle& m_oracle;
   const TriangleMesh& m_surface;
   double m_margin2, m_protect2;
-  double m_max_r2 = 0;
+  double m_max_r2 = 0, m_max_r = 0;
   mutable std::vector<typename Oracle::Primitive::Id> m_near; // scratch
 };
 
@@ -175,24 +176,15 @@ std::vector<Point_3> radial_filter(const AABB_inside_oracle_3<TriangleMesh, GT>&
   const Radial_filter<TriangleMesh, GT> filter(oracle, surface, margin, protect_scale);
   std::vector<Point_3> kept;
   for(const Point_3& p : points)
-    switch(filter(p))
-    {
-    case Radial_verdict::outside:
-      ++counts.outside;
-      break;
-    case Radial_verdict::margin:
-      ++counts.inside;
-      ++counts.margin;
-      break;
-    case Radial_verdict::protection:
-      ++counts.inside;
-      ++counts.protection;
-      break;
-    case Radial_verdict::kept:
-      ++counts.inside;
+  {
+    const Radial_verdict v = filter(p);
+    counts.inside += v != Radial_verdict::outside;
+    counts.outside += v == Radial_verdict::outside;
+    counts.margin += v == Radial_verdict::margin;
+    counts.protection += v == Radial_verdict::protection;
+    if(v == Radial_verdict::kept)
       kept.push_back(p);
-      break;
-    }
+  }
   counts.kept = kept.size();
   return kept;
 }
