@@ -83,6 +83,8 @@ struct Baseline_result
   /// Wall time of the mesher: in process, the domain and make_mesh_3; for an
   /// external program, the process from spawn to exit (its file I/O included).
   double seconds = std::numeric_limits<double>::quiet_NaN();
+  /// An external program's peak resident set in bytes (0 in process).
+  std::size_t peak_bytes = 0;
   /// The command line, or the Mesh_3 criteria, that made the mesh.
   std::string command;
 };
@@ -408,6 +410,10 @@ struct External_options
   double time_limit = 600;
   /// Keep the temporary directory (its path is in the failure message).
   bool keep_files = false;
+  /// Gmsh only: its threads (`-nt`) and its 3D algorithm (`-algo`, e.g.
+  /// "hxt"; empty: Gmsh's default, Delaunay).
+  int threads = 1;
+  std::string gmsh_algorithm_3d;
 };
 
 /*!
@@ -472,6 +478,37 @@ private:
   bool m_keep = false;
 };
 
+namespace detail {
+
+// The peak resident set of process `status_file` (/proc/PID/status) into
+// `peak`, once it runs `program`: before its exec the child is a copy of
+// this process, and its counters are this process's. Linux only; no-op
+// elsewhere or once it has exited.
+inline void sample_peak_memory(const std::string& status_file, const std::string& program, std::size_t& peak)
+{
+  std::ifstream in(status_file);
+  std::string line, name = program.substr(program.find_last_of('/') + 1).substr(0, 15); // TASK_COMM_LEN - 1
+  bool running = false;
+  while(std::getline(in, line))
+  {
+    if(line.compare(0, 5, "Name:") == 0)
+    {
+      std::size_t b = line.find_first_not_of(" \t", 5);
+      running = b != std::string::npos && line.compare(b, std::string::npos, name) == 0;
+      if(!running)
+        return;
+    }
+    else if(running && line.compare(0, 6, "VmHWM:") == 0)
+    {
+      const std::size_t kb = std::strtoull(line.c_str() + 6, nullptr, 10);
+      peak = std::max(peak, kb * 1024);
+      return;
+    }
+  }
+}
+
+} // namespace detail
+
 /// How a child process ended.
 struct Process_result
 {
@@ -479,6 +516,7 @@ struct Process_result
   int signal = 0;     ///< the signal that ended it, or 0
   bool timed_out = false;
   double seconds = 0; ///< wall time from spawn to exit
+  std::size_t peak_bytes = 0; ///< the program's peak resident set (VmHWM), sampled every millisecond
   std::string error;  ///< the spawn failed
 
   bool succeeded() const { return error.empty() && !timed_out && signal == 0 && exit_code == 0; }
@@ -488,7 +526,8 @@ struct Process_result
  * Runs `args` (args[0] is the program) in directory `dir`, stdout and stderr
  * to `log` (stdin from /dev/null), and waits for it, killing it after
  * `time_limit` seconds. The wall time is measured from just before the fork
- * to the reaping of the child, polled every millisecond.
+ * to the reaping of the child, polled every millisecond; so is the child's
+ * peak memory (`VmHWM` of /proc/PID/status), once it runs the program.
  */
 inline Process_result run_process(const std::vector<std::string>& args, const std::string& dir,
                                   const std::string& log, double time_limit)
@@ -529,8 +568,10 @@ inline Process_result run_process(const std::vector<std::string>& args, const st
     ::_exit(127);
   }
   int status = 0;
+  const std::string status_file = "/proc/" + std::to_string(pid) + "/status";
   for(;;)
   {
+    detail::sample_peak_memory(status_file, args[0], r.peak_bytes);
     const pid_t w = ::waitpid(pid, &status, WNOHANG);
     if(w == pid)
       break;
@@ -734,6 +775,7 @@ inline Baseline_result run_tetgen(const Surface_mesh_3& surface, const std::stri
     const std::string log = dir.path() + "/tetgen.log";
     const Process_result p = run_process(args, dir.path(), log, options.time_limit);
     r.seconds = p.seconds;
+    r.peak_bytes = p.peak_bytes;
     if(!p.succeeded())
       return detail::failed_run(r, "tetgen", p, log, dir, options.keep_files);
 
@@ -803,7 +845,8 @@ inline Baseline_result run_tetgen(const Surface_mesh_3& surface, const std::stri
  * Runs `gmsh -3` on a .geo file that merges `surface` (written as a Gmsh 2.2
  * ASCII .msh with 17 significant digits: a discrete surface whose triangles
  * Gmsh keeps) and meshes the volume it bounds, with the maximum element size
- * h = longest bbox side / g (`-clmax`), one thread; reads back the tets of
+ * h = longest bbox side / g (`-clmax`), `options.threads` threads (`-nt`) and
+ * `options.gmsh_algorithm_3d` (`-algo`) if given; reads back the tets of
  * the .msh (format 2.2) it writes. Absent if the program is not found.
  */
 inline Baseline_result run_gmsh(const Surface_mesh_3& surface, int granularity,
@@ -850,12 +893,21 @@ inline Baseline_result run_gmsh(const Surface_mesh_3& surface, int granularity,
     clmax.imbue(std::locale::classic());
     clmax.precision(12);
     clmax << h;
-    const std::vector<std::string> args{program, "-3", "model.geo", "-o", "volume.msh", "-format", "msh2",
-                                        "-clmax", clmax.str(), "-nt", "1"};
-    r.command = "gmsh -3 model.geo -o volume.msh -format msh2 -clmax " + clmax.str() + " -nt 1";
+    std::vector<std::string> args{program,  "-3",     "model.geo", "-o", "volume.msh",
+                                  "-format", "msh2",   "-clmax",    clmax.str(),
+                                  "-nt",     std::to_string(std::max(1, options.threads))};
+    if(!options.gmsh_algorithm_3d.empty())
+    {
+      args.push_back("-algo");
+      args.push_back(options.gmsh_algorithm_3d);
+    }
+    r.command = "gmsh";
+    for(std::size_t i = 1; i < args.size(); ++i)
+      r.command += " " + args[i];
     const std::string log = dir.path() + "/gmsh.log";
     const Process_result p = run_process(args, dir.path(), log, options.time_limit);
     r.seconds = p.seconds;
+    r.peak_bytes = p.peak_bytes;
     if(!p.succeeded())
       return detail::failed_run(r, "gmsh", p, log, dir, options.keep_files);
 
