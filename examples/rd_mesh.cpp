@@ -71,8 +71,9 @@ const char* usage =
     "  --slivers S            on | off: sliver elimination (default: on)\n"
     "  --push-check S         on | off: the sliver step's last step, a new star for each boundary vertex that\n"
     "                         a mass-spring push leaves folded (default: on)\n"
-    "  --recovery R           on | off: boundary recovery (default: on); off leaves the paper's\n"
-    "                         centroid cut alone, which does not keep every facet\n"
+    "  --recovery R           on | off | conforming: boundary recovery (default: on); off leaves\n"
+    "                         the paper's centroid cut alone, which does not keep every facet;\n"
+    "                         conforming: only the last pass (points on the facets, then off)\n"
     "traditional Delaunay:\n"
     "  --drop-outside         drop the tets whose centroid is outside (default: keep the convex hull)\n"
     "  --threads N            threads for the parallel parts (default: every core; the\n"
@@ -206,9 +207,10 @@ Options parse(int argc, char** argv)
     else if(a == "--recovery")
     {
       const std::string v = value();
-      if(v != "on" && v != "off")
-        throw rd_cli::Usage_error("unknown recovery '" + v + "' (expected on or off)");
-      o.revised.recover_boundary = (v == "on");
+      if(v != "on" && v != "off" && v != "conforming")
+        throw rd_cli::Usage_error("unknown recovery '" + v + "' (expected on, off or conforming)");
+      o.revised.recover_boundary = (v != "off");
+      o.revised.conforming_recovery = (v == "conforming");
     }
     else if(a == "--drop-outside")
       o.drop_outside = true;

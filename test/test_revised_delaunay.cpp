@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <CGAL/IO/OFF.h>
 #include <CGAL/convex_hull_3.h>
 
 #ifdef CGAL_LINKED_WITH_TBB
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -532,6 +534,38 @@ TEST(BoundaryRecovery, ReplaceRefusesCellsThatPairUpButFold)
   }
 }
 
+namespace {
+
+// The four facets of tetrahedron `tet` of `m`'s points, outward.
+std::vector<internal::Triple> outward_facets(const internal::Working_mesh<Surface_kernel::Point_3>& m,
+                                             const std::array<Index, 4>& tet)
+{
+  std::vector<internal::Triple> facets;
+  for(int k = 0; k < 4; ++k)
+  {
+    internal::Triple f{tet[(k + 1) % 4], tet[(k + 2) % 4], tet[(k + 3) % 4]};
+    if(CGAL::orientation(m.points[f[0]], m.points[f[1]], m.points[f[2]], m.points[tet[k]]) != CGAL::NEGATIVE)
+      std::swap(f[0], f[1]);
+    facets.push_back(f);
+  }
+  return facets;
+}
+
+// Two cells a b c d and b a c e, whose edge d e (not in the mesh) crosses
+// face a b c.
+internal::Working_mesh<Surface_kernel::Point_3> crossed_bipyramid()
+{
+  using P = Surface_kernel::Point_3;
+  internal::Working_mesh<P> m;
+  m.points = {P(0, 0, 0), P(1, 0, 0), P(0, 1, 0), P(0.3, 0.3, 1), P(0.3, 0.3, -1)};
+  m.cells = {{{0, 1, 2, 3}}, {{1, 0, 2, 4}}};
+  m.neighbors = {{{no_index, no_index, no_index, 1}}, {{no_index, no_index, no_index, 0}}};
+  m.alive = {1, 1};
+  return m;
+}
+
+} // namespace
+
 // The last resort of the recovery, on the smallest case: surface edge d e
 // crosses face a b c of the two cells of a bipyramid, so the facets a d e
 // and b d e of the tetrahedron a b d e are missing. A point put on d e
@@ -542,24 +576,11 @@ TEST(BoundaryRecovery, ReplaceRefusesCellsThatPairUpButFold)
 TEST(BoundaryRecovery, SurfacePointIsPutOnAMissingEdgeThenTakenOff)
 {
   using K = Surface_kernel;
-  internal::Working_mesh<K::Point_3> m;
-  m.points = {K::Point_3(0, 0, 0), K::Point_3(1, 0, 0), K::Point_3(0, 1, 0), K::Point_3(0.3, 0.3, 1),
-              K::Point_3(0.3, 0.3, -1)};
-  m.cells = {{{0, 1, 2, 3}}, {{1, 0, 2, 4}}};
-  m.neighbors = {{{no_index, no_index, no_index, 1}}, {{no_index, no_index, no_index, 0}}};
-  m.alive = {1, 1};
+  internal::Working_mesh<K::Point_3> m = crossed_bipyramid();
   auto volume = [&]() { return alive_volume(m); };
   const double before = volume();
   // The outward facets of tetrahedron a b d e (0 1 3 4).
-  std::vector<internal::Triple> facets;
-  const Index tet[4] = {0, 1, 3, 4};
-  for(int k = 0; k < 4; ++k)
-  {
-    internal::Triple f{tet[(k + 1) % 4], tet[(k + 2) % 4], tet[(k + 3) % 4]};
-    if(CGAL::orientation(m.points[f[0]], m.points[f[1]], m.points[f[2]], m.points[tet[k]]) != CGAL::NEGATIVE)
-      std::swap(f[0], f[1]);
-    facets.push_back(f);
-  }
+  const std::vector<internal::Triple> facets = outward_facets(m, {0, 1, 3, 4});
   internal::Face_set hard_faces;
   internal::Edge_set hard_edges;
   for(const auto& f : facets)
@@ -598,6 +619,43 @@ TEST(BoundaryRecovery, SurfacePointIsPutOnAMissingEdgeThenTakenOff)
   EXPECT_EQ(internal::missing_facets(m, std::vector<internal::Triple>(hard_faces.begin(), hard_faces.end())).size(),
             0u);
   EXPECT_NEAR(volume(), before, 1e-12 * before);
+}
+
+// The recovery's fourth pass on the same case, from the Delaunay mesh as
+// given: the conforming refinement splits segment d e at its midpoint
+// (both ends are input vertices), then takes every point it put on the
+// surface off again, keeping all four facets
+// and the bipyramid's volume, with no point left on the surface.
+TEST(BoundaryRecovery, ConformingRefinementKeepsEveryFacetAndLeavesNoPointOnTheSurface)
+{
+  using K = Surface_kernel;
+  internal::Working_mesh<K::Point_3> m = crossed_bipyramid();
+  const double before = alive_volume(m);
+  const std::vector<internal::Triple> facets = outward_facets(m, {0, 1, 3, 4});
+  internal::Face_set hard_faces;
+  internal::Edge_set hard_edges;
+  std::vector<internal::Triple> keys;
+  for(const auto& f : facets)
+  {
+    keys.push_back(internal::sorted_triple(f[0], f[1], f[2]));
+    hard_faces.insert(keys.back());
+    for(int k = 0; k < 3; ++k)
+      hard_edges.insert(internal::edge_key(f[k], f[(k + 1) % 3]));
+  }
+  const std::size_t missing = internal::missing_facets(m, keys).size();
+  ASSERT_EQ(missing, 2u); // a d e and b d e
+  std::vector<Index> kind = {0, 1, 2, 3, 4};
+  internal::Recovery_workspace<K> ws(m, hard_faces, hard_edges, kind, 0);
+  internal::Edge_recovery<K> edges(ws);
+  internal::Boundary_recovery_report report;
+  internal::conforming_refinement(ws, edges, facets, hard_faces, hard_edges, missing, report);
+  EXPECT_GE(report.surface_points, 1u);
+  EXPECT_EQ(report.surface_points_left, 0u);
+  EXPECT_TRUE(internal::missing_facets(m, keys).empty());
+  for(Index v = 0; v < m.points.size(); ++v)
+    EXPECT_FALSE(ws.is_surface_steiner(v)) << v;
+  EXPECT_EQ(internal::adjacency_errors(m), 0u);
+  EXPECT_NEAR(alive_volume(m), before, 1e-12 * before);
 }
 
 TEST(BoundaryRecovery, MissingFacetsAndTheCutAcrossTheSurface)
@@ -951,11 +1009,62 @@ TEST(BoundaryRecovery, UndoneTrialRestoresTheCells)
 
 // A run whose boundary recovery leaves a facet missing fails whatever the
 // sliver step does, so the step is skipped and the report says why, unless
-// the caller asks for it (rd_mesh --allow-missing-facets). The input is
-// anchor.off rotated as rd_corpus's rotate1 copy (its rotation(1), to 17
-// digits, so the same bits), one of the CAD copies the recovery does not
-// finish yet (doc/corpus.md).
+// the caller asks for it (rd_mesh --allow-missing-facets). No clean input
+// of the corpus fails any more that quickly (doc/corpus.md), so the input is
+// one the input check refuses, given to the library unchecked: two tets
+// through each other (test/data/intersecting_tets.off), whose crossing
+// facets no tetrahedralization has together. All four passes run and fail
+// (the fourth stops when its refinement makes no progress), and the run
+// fails loudly.
 TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
+{
+  const Surface_mesh_3 s = [] {
+    Surface_mesh_3 m;
+    std::ifstream in(std::string(RD_TEST_DATA_DIR) + "/intersecting_tets.off");
+    EXPECT_TRUE(CGAL::IO::read_OFF(in, m));
+    return m;
+  }();
+  ASSERT_EQ(s.number_of_faces(), 8u);
+  Stop_at_slivers first, second;
+  Revised_delaunay_options o;
+  o.granularity = 2;
+  Revised_delaunay_report skipped, ran;
+  const Mesh_result_3<> a = revised_delaunay_mesh_3(s, o, first, &skipped);
+  ASSERT_GT(skipped.facets_still_missing, 0u);
+  EXPECT_EQ(a.status, Mesh_status::failed);
+  EXPECT_FALSE(a.missing_facets.empty());
+  // All four recovery passes ran (recover_boundary.h); the one kept has the fewest left.
+  EXPECT_GT(skipped.first_pass_missing, 0u);
+  EXPECT_GT(skipped.second_pass_missing, 0u);
+  EXPECT_GT(skipped.third_pass_missing, 0u);
+  EXPECT_LE(skipped.facets_still_missing,
+            std::min({skipped.first_pass_missing, skipped.second_pass_missing, skipped.third_pass_missing}));
+  EXPECT_GE(skipped.kept_pass, 1);
+  EXPECT_LE(skipped.kept_pass, 4);
+  EXPECT_FALSE(first.reached());
+  EXPECT_FALSE(skipped.slivers_eliminated);
+  EXPECT_NE(skipped.slivers_skipped.find("facets missing"), std::string::npos) << skipped.slivers_skipped;
+  EXPECT_TRUE(std::any_of(a.notices.begin(), a.notices.end(),
+                          [](const std::string& n) { return n.rfind("slivers: skipped: ", 0) == 0; }));
+  const Mesh_validity va = check_validity(a.mesh); // positive and conforming, the boundary not a manifold
+  EXPECT_EQ(va.inverted_cells + va.flat_cells + va.non_conforming_facets + va.folded_facets, 0u);
+  // Asked for, the step runs.
+  o.eliminate_slivers_after_failed_recovery = true;
+  const Mesh_result_3<> b = revised_delaunay_mesh_3(s, o, second, &ran);
+  EXPECT_EQ(b.status, Mesh_status::cancelled); // the visitor stopped it there
+  EXPECT_TRUE(second.reached());
+  EXPECT_TRUE(ran.slivers_skipped.empty());
+  EXPECT_EQ(ran.facets_still_missing, skipped.facets_still_missing);
+}
+
+// The recovery's fourth pass alone (Revised_delaunay_options::
+// conforming_recovery) on a CAD copy the first two passes do not finish:
+// anchor.off rotated as rd_corpus's rotate1 copy (its rotation(1), to 17
+// digits, so the same bits). From the Delaunay mesh, 564 of its 1,050
+// facets are missing; the conforming refinement puts thousands of points
+// on the surface and takes every one off again (doc/boundary_recovery.md,
+// "Four passes"). Without the sliver step, which takes minutes here.
+TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
 {
   Surface_mesh_3 s = rd_test::sample_surface("anchor.off");
   const double r[3][3] = {{-0.22618093187698474, -0.95265981452521387, 0.20317840398045178},
@@ -972,35 +1081,23 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
   }
   Surface_input_report input;
   s = rd_test::prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies
-  Stop_at_slivers first, second; // on this mesh the step takes seconds
   Revised_delaunay_options o;
   o.granularity = 20;
-  Revised_delaunay_report skipped, ran;
-  const Mesh_result_3<> a = revised_delaunay_mesh_3(s, o, first, &skipped);
-  if(skipped.facets_still_missing == 0)
-    GTEST_SKIP() << "the recovery now keeps every facet of this copy: give this test another failing input";
-  EXPECT_EQ(a.status, Mesh_status::failed);
-  EXPECT_FALSE(a.missing_facets.empty());
-  // All three recovery passes ran (recover_boundary.h); the one kept has the fewest left.
-  EXPECT_GT(skipped.first_pass_missing, 0u);
-  EXPECT_GT(skipped.second_pass_missing, 0u);
-  EXPECT_LE(skipped.facets_still_missing, std::min(skipped.first_pass_missing, skipped.second_pass_missing));
-  EXPECT_GE(skipped.kept_pass, 1);
-  EXPECT_LE(skipped.kept_pass, 3);
-  EXPECT_FALSE(first.reached());
-  EXPECT_FALSE(skipped.slivers_eliminated);
-  EXPECT_NE(skipped.slivers_skipped.find("facets missing"), std::string::npos) << skipped.slivers_skipped;
-  EXPECT_TRUE(std::any_of(a.notices.begin(), a.notices.end(),
-                          [](const std::string& n) { return n.rfind("slivers: skipped: ", 0) == 0; }));
-  const Mesh_validity va = check_validity(a.mesh); // positive and conforming, the boundary not a manifold
-  EXPECT_EQ(va.inverted_cells + va.flat_cells + va.non_conforming_facets + va.folded_facets, 0u);
-  // Asked for, the step runs.
-  o.eliminate_slivers_after_failed_recovery = true;
-  const Mesh_result_3<> b = revised_delaunay_mesh_3(s, o, second, &ran);
-  EXPECT_EQ(b.status, Mesh_status::cancelled); // the visitor stopped it there
-  EXPECT_TRUE(second.reached());
-  EXPECT_TRUE(ran.slivers_skipped.empty());
-  EXPECT_EQ(ran.facets_still_missing, skipped.facets_still_missing);
+  o.conforming_recovery = true;
+  o.eliminate_slivers = false;
+  Revised_delaunay_report rep;
+  const Mesh_result_3<> res = revised_delaunay_mesh_3(s, o, &rep);
+  EXPECT_EQ(res.status, Mesh_status::success) << res.failure;
+  EXPECT_TRUE(res.missing_facets.empty());
+  EXPECT_TRUE(res.missing_vertices.empty());
+  EXPECT_GT(rep.missing_facets_found, 100u); // the Delaunay mesh misses many
+  EXPECT_GT(rep.surface_points_put, 0u);
+  EXPECT_EQ(rep.surface_points_left, 0u);
+  EXPECT_EQ(rep.facets_still_missing, 0u);
+  const Quality_report q = quality(res, s);
+  EXPECT_TRUE(q.validity.is_valid());
+  EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());
+  EXPECT_NEAR(q.volume_error, 0, 1e-9);
 }
 
 // A run the visitor stops during the sliver step is cancelled, not a

@@ -84,6 +84,12 @@ struct Revised_delaunay_options
   /// where its fills leave facets missing, not only in the last
   /// (internal/recovery/recover_boundary.h, surface_steiner_points.h).
   bool surface_steiner_points = false;
+  /// Recover the boundary by the conforming Delaunay refinement alone (the
+  /// recovery's fourth pass, which otherwise runs only where the first three
+  /// leave a facet missing): points on the facets, every one taken off
+  /// again (internal/recovery/recover_boundary.h). Off by default: where
+  /// the first pass succeeds it puts far fewer points.
+  bool conforming_recovery = false;
   /// §3.9: flips and smoothing of the interior (sliver engineer's function).
   bool eliminate_slivers = true;
   /// Run §3.9 also when the boundary recovery left a facet missing. The run
@@ -138,10 +144,12 @@ struct Revised_delaunay_report
   std::size_t outer_regions_left_empty = 0; ///< outer sides of patches left empty (the cut drops them)
   std::size_t adjacency_errors = 0;       ///< self-check of the repaired tetrahedralization (0)
   /// Facets the recovery's first pass left, 0 if none (then no second pass
-  /// ran); those the second left, 0 if none (then no third pass ran); the
-  /// pass whose mesh was kept, 1 to 3 (internal/recovery/recover_boundary.h).
+  /// ran); those the second left, 0 if none (then no third pass ran); those
+  /// the third left, 0 if none (then no fourth pass ran); the pass whose
+  /// mesh was kept, 1 to 4 (internal/recovery/recover_boundary.h).
   std::size_t first_pass_missing = 0;
   std::size_t second_pass_missing = 0;
+  std::size_t third_pass_missing = 0;
   int kept_pass = 1;
   bool boundary_is_surface = false;       ///< cut by flood fill across the surface facets
   // §3.9
@@ -188,6 +196,8 @@ struct Revised_delaunay_report
                 (first_pass_missing ? "; the first pass left " + s(first_pass_missing) + " facets" +
                                           (second_pass_missing ? ", the second " + s(second_pass_missing)
                                                                : std::string()) +
+                                          (third_pass_missing ? ", the third " + s(third_pass_missing)
+                                                              : std::string()) +
                                           ", pass " + std::to_string(kept_pass) + " was kept"
                                     : std::string()) +
                 (surface_points_put ? ", " + s(surface_points_put) + " points put on the surface and " +
@@ -515,7 +525,7 @@ private:
     Boundary_recovery_report br;
     const std::vector<Index> left =
         recover_boundary<GT>(m_work, oriented, m_surface_faces, m_vertex_kind, m_corners, br,
-                             m_options.surface_steiner_points);
+                             m_options.surface_steiner_points, m_options.conforming_recovery);
     m_report.missing_edges_found = br.edges_missing;
     m_report.edges_still_missing = br.edges_still_missing;
     m_report.recovery_rounds = br.rounds;
@@ -528,6 +538,7 @@ private:
     m_report.points_dropped_recovery = br.counts.free_points_dropped;
     m_report.first_pass_missing = br.first_pass_missing;
     m_report.second_pass_missing = br.second_pass_missing;
+    m_report.third_pass_missing = br.third_pass_missing;
     m_report.kept_pass = br.kept_pass;
     // Facets whose vertices were lost are missing too.
     std::vector<Index> out;

@@ -4,8 +4,10 @@
 // the edge, then with free Steiner points near the edge; then the missing
 // facets, by flips, then by patch cavities, then with free Steiner points
 // under them. No point is put on the surface (TetGen's -Y), except by the
-// last pass, which runs only where the others fail (surface_steiner_points.h):
-// it takes each such point off again or reports its facets missing.
+// last two passes, which run only where the others fail
+// (surface_steiner_points.h): they take each such point off again or report
+// its facets missing. The fourth is a conforming Delaunay refinement of the
+// facets from the Delaunay mesh, the route with a termination argument.
 // Recovered edges and facets are never removed again, so each success is final.
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_RECOVER_BOUNDARY_H
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -38,7 +41,8 @@ struct Boundary_recovery_report
   std::size_t surface_points_left = 0; ///< ... but these, when a facet stays missing
   std::size_t first_pass_missing = 0;  ///< facets the first pass left (0: no second pass)
   std::size_t second_pass_missing = 0; ///< facets the second pass left (0: no third pass)
-  int kept_pass = 1;                   ///< the pass whose mesh is returned (1, 2 or 3)
+  std::size_t third_pass_missing = 0;  ///< facets the third pass left (0: no fourth pass)
+  int kept_pass = 1;                   ///< the pass whose mesh is returned (1 to 4)
   Recovery_counts counts;
 };
 
@@ -48,7 +52,113 @@ struct Recovery_plan
   bool reflex_trials = false; ///< remove reflex edges of blocking faces by undoable trials (recover_edges.h)
   Kernel_solver kernel_solver = Kernel_solver::exact; ///< the Steiner points' kernel program (kernel_point.h)
   bool surface_points = false; ///< where the rounds fail, points on the surface, then off it (surface_steiner_points.h)
+  /// No rounds: the facets made conforming by Delaunay refinement from the
+  /// Delaunay mesh as given (points on the surface), then every point taken
+  /// off again (surface_steiner_points.h).
+  bool conforming_delaunay = false;
 };
+
+/// The edges of the pieces `missing` that lie on a facet's border and are no
+/// edges of the mesh, each once, sorted.
+template <class GT>
+std::vector<std::uint64_t> border_edges_missing(const std::vector<Triple>& pieces, const std::vector<Index>& missing,
+                                                const Surface_steiner_points<GT>& surface,
+                                                Recovery_workspace<GT>& ws)
+{
+  std::vector<std::uint64_t> cut;
+  for(Index f : missing)
+    for(int k = 0; k < 3; ++k)
+    {
+      const Index a = pieces[f][k], b = pieces[f][(k + 1) % 3];
+      if(!surface.inside_facet(a, b) && !ws.has_edge(a, b))
+        cut.push_back(edge_key(a, b));
+    }
+  std::sort(cut.begin(), cut.end());
+  cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+  return cut;
+}
+
+/*!
+ * The fourth pass's recovery (Recovery_plan::conforming_delaunay), from a
+ * Delaunay mesh: the facets' pieces refined as a conforming Delaunay
+ * tetrahedralization is (Shewchuk's boundary refinement), the segments
+ * first: a piece edge on a facet's border that is no edge is split on
+ * itself (concentric shells next to an input vertex); once none is
+ * missing, a piece that is no face gets its circumcentre, or the border
+ * edges that circumcentre encroaches are split. Each point is inserted
+ * without constraints, so the mesh stays Delaunay, and every piece whose
+ * diametral ball is empty is a face. Then every point is taken off the
+ * surface (`suppress_all()`: for a point on its pieces' plane a small
+ * enough push always works); one that cannot be leaves its facets missing.
+ * At most 256 points per facet missing plus 4,096: the refinement is
+ * proven to end for facets whose angles are not small, and the bound stops
+ * it where thin facets cascade.
+ */
+template <class GT>
+void conforming_refinement(Recovery_workspace<GT>& ws, Edge_recovery<GT>& edges, const std::vector<Triple>& facets,
+                           const Face_set& hard_faces, const Edge_set& hard_edges, std::size_t missing_facets_now,
+                           Boundary_recovery_report& report)
+{
+  Surface_steiner_points<GT> surface(ws, edges, facets);
+  surface.unhold();
+  const std::size_t budget = 256 * missing_facets_now + 4096;
+  // Input the checks should have refused (crossing facets) never converges:
+  // the refinement stops once the pieces missing have not reached a new low
+  // in 32 rounds, or outnumber 16 per facet missing at the start plus 1,024.
+  const std::size_t diverged = 16 * missing_facets_now + 1024;
+  std::size_t lowest = std::numeric_limits<std::size_t>::max(), since_lowest = 0;
+  bool converged = false;
+  std::vector<Triple> pieces;
+  std::vector<Index> ids;
+  while(surface.inserted() < budget)
+  {
+    // A facet's pieces may be any triangulation of its points: where the
+    // mesh has the other diagonal of two pieces (cocircular points, common
+    // on CAD faces), taking it costs no point.
+    surface.flip_to_mesh();
+    surface.pieces(pieces, ids);
+    std::vector<Triple> keys;
+    keys.reserve(pieces.size());
+    for(const Triple& t : pieces)
+      keys.push_back(sorted_triple(t[0], t[1], t[2]));
+    const std::vector<Index> missing = missing_facets(ws.mesh(), keys);
+    if(missing.empty())
+    {
+      converged = true;
+      break;
+    }
+    if(missing.size() < lowest)
+    {
+      lowest = missing.size();
+      since_lowest = 0;
+    }
+    if(++since_lowest > 32 || missing.size() > diverged)
+      break;
+    ++report.split_passes;
+    std::vector<std::uint64_t> cut = border_edges_missing(pieces, missing, surface, ws);
+    bool split = false;
+    if(cut.empty())
+    {
+      for(Index f : missing)
+        if(surface.inserted() < budget)
+          split = surface.split_at_circumcentre(ids[f], cut) || split;
+    }
+    std::sort(cut.begin(), cut.end());
+    cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+    for(std::uint64_t e : cut)
+      if(surface.inserted() < budget && surface.is_piece_edge(Index(e >> 32), Index(e & 0xFFFFFFFFu)))
+        split = surface.split_on_edge(Index(e >> 32), Index(e & 0xFFFFFFFFu)) || split;
+    if(!split)
+      break;
+  }
+  surface.hold();
+  report.surface_points = surface.inserted();
+  // Unfinished, the pass has lost already (a piece missing is a facet
+  // missing): the points stay, as Steiner points, and the driver keeps an
+  // earlier pass.
+  report.surface_points_left = converged ? surface.suppress_all() : surface.abandon();
+  surface.release(hard_faces, hard_edges);
+}
 
 /// One recovery from the mesh as it is, by `plan`: recover_boundary() below.
 template <class GT, class Point_3>
@@ -212,8 +322,21 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
     return missing_facets_now();
   };
 
-  std::vector<Index> missing = rounds(facets, true);
-  if(!missing.empty() && plan.surface_points)
+  std::vector<Triple> facet_keys;
+  facet_keys.reserve(facets.size());
+  for(const Triple& t : facets)
+    facet_keys.push_back(sorted_triple(t[0], t[1], t[2]));
+  std::vector<Index> missing;
+  if(plan.conforming_delaunay)
+  {
+    missing = missing_facets(m, facet_keys);
+    report.facets_missing = missing.size();
+    if(!missing.empty())
+      conforming_refinement(ws, edges, facets, hard_faces, hard_edges, missing.size(), report);
+  }
+  else
+    missing = rounds(facets, true);
+  if(!missing.empty() && plan.surface_points && !plan.conforming_delaunay)
   {
     // The last resort, when asked for: points on the surface, halving what
     // is still missing, then taken off it again (surface_steiner_points.h).
@@ -248,14 +371,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
         break;
       ++report.split_passes;
       bool split = false;
-      std::vector<std::uint64_t> cut;
-      for(Index f : missing)
-        for(int k = 0; k < 3; ++k)
-        {
-          const Index a = pieces[f][k], b = pieces[f][(k + 1) % 3];
-          if(!ws.has_edge(a, b) && !surface.inside_facet(a, b))
-            cut.push_back(edge_key(a, b));
-        }
+      std::vector<std::uint64_t> cut = border_edges_missing(pieces, missing, surface, ws);
       // The facets' edges first; edges inside a facet only when none is left.
       if(cut.empty())
         for(Index f : missing)
@@ -285,13 +401,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
     report.surface_points_left = surface.suppress_all();
     surface.release(hard_faces, hard_edges);
   }
-  missing = missing_facets(m, [&]() {
-    std::vector<Triple> keys;
-    keys.reserve(facets.size());
-    for(const Triple& t : facets)
-      keys.push_back(sorted_triple(t[0], t[1], t[2]));
-    return keys;
-  }());
+  missing = missing_facets(m, facet_keys);
   if(report.surface_points > 0)
   {
     // The first rounds counted the facets' edges left; count them again.
@@ -316,7 +426,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
  * (and `kind`). Returns the indices (into `facets`) of the facets still
  * missing.
  *
- * Up to three passes from the same start, each only if the ones before
+ * Up to four passes from the same start, each only if the ones before
  * left a facet missing; the pass with the fewest facets missing is kept
  * (the earlier on a tie):
  *  1. the flips, the Schönhardt point, the cavities and the free Steiner
@@ -324,48 +434,61 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
  *  2. the same with the reflex-edge trials and the bounded kernel solver;
  *  3. the second's plan, then points put on the surface where its rounds
  *     fail and taken off again (TetGen's -Y does the same with its segment
- *     points); a point it cannot take off leaves its facets missing.
- * No pass is complete, and their failures are nearly disjoint: of the 40
- * CAD copies at g = 20 the first alone fails 16, the first two 5, all three
- * 3 (doc/boundary_recovery.md, "Three passes"). A mesh an earlier pass
- * recovers is bit for bit what that pass alone gives. `surface_points`
- * (the experimental option) puts points on the surface in every pass.
+ *     points); a point it cannot take off leaves its facets missing;
+ *  4. no rounds: conforming_refinement() from the Delaunay mesh as given,
+ *     then every point taken off.
+ * Of the 8 CAD parts' 160 corpus runs the first three fail 15 (session 20),
+ * all four 2 (doc/boundary_recovery.md, "Four passes"). A mesh an earlier
+ * pass recovers is bit for bit what that pass alone gives. `surface_points`
+ * (the experimental option) puts points on the surface in every pass;
+ * `conforming_only` runs the fourth pass alone.
  *
  * Limits: each flip search stops after a number of flips proportional to
  * the cells the edge or facet crosses, and the Steiner points are at most
- * 16 per missing facet plus 64; both only stop work on input the checks
+ * 16 per missing facet plus 64; the fourth pass's in conforming_refinement().
+ * All scale with what is missing and only stop work on input the checks
  * should have refused (a recovery that makes no progress stops at once).
  */
 template <class GT, class Point_3>
 std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<Triple>& facets,
                                     const Face_set& hard_faces, std::vector<Index>& kind, Index corners,
-                                    Boundary_recovery_report& report, bool surface_points = false)
+                                    Boundary_recovery_report& report, bool surface_points = false,
+                                    bool conforming_only = false)
 {
+  Recovery_plan plan;
+  if(conforming_only)
+  {
+    plan.conforming_delaunay = true;
+    std::vector<Index> left = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, plan);
+    report.kept_pass = 4;
+    return left;
+  }
   Working_mesh<Point_3> start = m;
   std::vector<Index> start_kind = kind;
-  Recovery_plan plan;
   plan.surface_points = surface_points;
   std::vector<Index> best = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, plan);
   if(best.empty())
     return best;
   const std::size_t first_missing = best.size();
-  std::size_t second_missing = 0;
+  std::size_t second_missing = 0, third_missing = 0;
   int kept = 1;
   plan.reflex_trials = true;
   plan.kernel_solver = Kernel_solver::bounded;
-  for(int pass = 2; pass <= 3 && !best.empty(); ++pass)
+  for(int pass = 2; pass <= 4 && !best.empty(); ++pass)
   {
     if(pass == 3)
     {
       if(surface_points)
-        break; // the second pass had them already
+        continue; // the second pass had them already
       plan.surface_points = true;
     }
+    if(pass == 4)
+      plan.conforming_delaunay = true;
     Working_mesh<Point_3> kept_mesh = std::move(m);
     std::vector<Index> kept_kind = std::move(kind);
     const Boundary_recovery_report kept_report = report;
-    // The last pass to run takes the start itself; an earlier one, a copy.
-    const bool last = pass == 3 || surface_points;
+    // The last pass takes the start itself; an earlier one, a copy.
+    const bool last = pass == 4;
     if(last)
     {
       m = std::move(start);
@@ -379,6 +502,8 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
     std::vector<Index> again = recover_boundary_pass<GT>(m, facets, hard_faces, kind, corners, report, plan);
     if(pass == 2)
       second_missing = again.size();
+    if(pass == 3)
+      third_missing = again.size();
     if(again.size() < best.size())
     {
       best = std::move(again);
@@ -393,6 +518,7 @@ std::vector<Index> recover_boundary(Working_mesh<Point_3>& m, const std::vector<
   }
   report.first_pass_missing = first_missing;
   report.second_pass_missing = (!surface_points && second_missing > 0) ? second_missing : 0;
+  report.third_pass_missing = third_missing;
   report.kept_pass = kept;
   return best;
 }

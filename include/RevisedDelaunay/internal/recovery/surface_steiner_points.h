@@ -1,21 +1,28 @@
 // Steiner points put on the surface for a while, then taken off it again:
-// an experimental last resort of the boundary recovery, off by default
-// (Revised_delaunay_options::surface_steiner_points). TetGen's -Y takes its
+// the last resort of the boundary recovery (its third and fourth passes,
+// which run only where the earlier ones fail; every pass with
+// Revised_delaunay_options::surface_steiner_points). TetGen's -Y takes its
 // segment points off the same way (Si 2015).
 //
-// A piece edge (the facets are cut into pieces) that no flip, cavity or free
-// point makes is split near its midpoint; a piece whose edges are there but
-// which no fill makes is split at its centroid. Once every piece is a face,
-// each such point p is suppressed: the pieces around p cut its star in two
-// sides; each side is re-filled as a cone from a point pushed off p into it,
-// over the side's link and over the polygons p leaves in its facets,
-// triangulated anew. For a point on its pieces' plane that fill exists for
-// every small enough push (every link face is strictly visible from p, so
-// from points near it, and a point pushed along the sum of the pieces'
-// normals is strictly on its side of each); `replace()` checks every result
-// exactly. What is not proven, and does not always happen on the corpus's
-// failing CAD copies, is that the halving ends with every piece a face
-// (doc/boundary_recovery.md, "Points on the surface, then off it").
+// Third pass: a piece edge (the facets are cut into pieces) that no flip,
+// cavity or free point makes is split near its midpoint; a piece whose
+// edges are there but which no fill makes is split at its centroid.
+// Fourth pass (recover_boundary.h, conforming_refinement()): the pieces
+// refined as Delaunay refinement does, the mesh kept Delaunay
+// (`split_on_edge()`, `split_at_circumcentre()`).
+// Once every piece is a face, each such point p is suppressed: the pieces
+// around p cut its star in two sides; each side is re-filled as a cone from
+// a point pushed off p into it, over the side's link and over the polygons
+// p leaves in its facets, triangulated anew. For a point on its pieces'
+// plane that fill exists for every small enough push (every link face is
+// strictly visible from p, so from points near it, and a point pushed along
+// the sum of the pieces' normals is strictly on its side of each), unless a
+// near-flat cell of its star needs a push smaller than p's rounding off the
+// plane: then the side grows past that cell's far face. `replace()` checks
+// every result exactly. What is not proven is that the third pass's halving
+// ends with every piece a face (doc/boundary_recovery.md, "Points on the
+// surface, then off it"); the fourth's refinement ends for facets without
+// small angles ("Four passes").
 #ifndef REVISED_DELAUNAY_INTERNAL_RECOVERY_SURFACE_STEINER_POINTS_H
 #define REVISED_DELAUNAY_INTERNAL_RECOVERY_SURFACE_STEINER_POINTS_H
 
@@ -32,6 +39,7 @@
 #include <limits>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace RevisedDelaunay {
@@ -128,17 +136,7 @@ public:
       return false;
     }
     fix(p);
-    for(Index id : two)
-    {
-      const Triple t = m_tri[id];
-      int k = 0;
-      while(!((t[k] == u && t[(k + 1) % 3] == w) || (t[k] == w && t[(k + 1) % 3] == u)))
-        ++k;
-      const Index a = t[k], b = t[(k + 1) % 3], x = t[(k + 2) % 3];
-      kill(id);
-      add({a, p, x}, m_parent[id]);
-      add({p, b, x}, m_parent[id]);
-    }
+    split_pieces(two, u, w, p);
     return true;
   }
 
@@ -174,34 +172,10 @@ public:
         continue;
       const std::array<Index, 2> two = it->second;
       // (u, w, x) and (w, u, y), both outward.
-      Index x = no_index, y = no_index;
-      for(Index id : two)
-      {
-        const Triple& t = m_tri[id];
-        for(int k = 0; k < 3; ++k)
-          if(t[k] == u && t[(k + 1) % 3] == w)
-            x = t[(k + 2) % 3];
-          else if(t[k] == w && t[(k + 1) % 3] == u)
-            y = t[(k + 2) % 3];
-      }
+      const auto [x, y] = apexes(two, u, w);
       if(x == no_index || y == no_index || x == y || !m_ws.has_edge(x, y) || m_by_edge.count(edge_key(x, y)))
         continue;
-      // Convex: u and w on either side of (x, y), x and y on either side of
-      // (u, w), seen along the pieces' normal (a point N off their plane).
-      double n[3], g[3];
-      if(!m_edges.unit_normal(m_tri[two[0]], n))
-        continue;
-      double len = 0;
-      for(int k = 0; k < 3; ++k)
-      {
-        g[k] = (coordinate(u, k) + coordinate(w, k)) / 2;
-        len = std::max(len, std::abs(coordinate(u, k) - coordinate(w, k)));
-      }
-      const Point_3 N(g[0] + len * n[0], g[1] + len * n[1], g[2] + len * n[2]);
-      const auto& P = m_ws.mesh().points;
-      const CGAL::Orientation ou = m_ws.orient(P[x], P[y], N, P[u]), ow = m_ws.orient(P[x], P[y], N, P[w]);
-      const CGAL::Orientation ox = m_ws.orient(P[u], P[w], N, P[x]), oy = m_ws.orient(P[u], P[w], N, P[y]);
-      if(ou == CGAL::ZERO || ow == CGAL::ZERO || ou == ow || ox == CGAL::ZERO || oy == CGAL::ZERO || ox == oy)
+      if(!convex(u, w, x, y, two[0]))
         continue;
       const Index parent = m_parent[two[0]];
       kill(two[0]);
@@ -228,18 +202,185 @@ public:
       m_ws.star(v, star);
       near.insert(near.end(), star.begin(), star.end());
     }
-    if(near.empty())
+    const Index p = insert_near(P, near);
+    if(p == no_index)
       return false;
-    const Index c = m_edges.walk_to(P, near.front());
-    if(c != no_index)
-      near.push_back(c);
-    if(!insert_free_point(m_ws, P, near, true))
-      return false;
-    const Index p = static_cast<Index>(m_ws.mesh().points.size() - 1);
-    fix(p);
     kill(id);
     for(int k = 0; k < 3; ++k)
       add({t[k], t[(k + 1) % 3], p}, m_parent[id]);
+    return true;
+  }
+
+  /*!
+   * The conforming refinement below inserts as Delaunay does, without
+   * constraints: a piece may go (a point inside its circumsphere takes it
+   * away) and comes back split. `hold()` makes the workspace keep the
+   * pieces again, for the suppression.
+   */
+  void unhold() { m_ws.set_hard(m_no_faces, m_no_edges); }
+  void hold() { m_ws.set_hard(m_hard_faces, m_hard_edges); }
+
+  /// Whether piece edge (u, w) exists (is an edge of some alive piece).
+  bool is_piece_edge(Index u, Index w) const
+  {
+    const auto it = m_by_edge.find(edge_key(u, w));
+    return it != m_by_edge.end() && (it->second[0] != no_index || it->second[1] != no_index);
+  }
+
+  /*!
+   * Conforming Delaunay refinement, a segment: splits the piece edge
+   * (u, w) on itself, at its midpoint or, when exactly one end is an input
+   * vertex, at the power of two (in absolute units) closest to its middle,
+   * measured from that end (Ruppert's concentric shells: two segments at a
+   * small angle then stop splitting each other). The point is inserted as
+   * by Delaunay (`unhold()`); the pieces of the facets it lies in get the
+   * Delaunay property back by flips in their plane.
+   */
+  bool split_on_edge(Index u, Index w)
+  {
+    const auto it = m_by_edge.find(edge_key(u, w));
+    if(it == m_by_edge.end())
+      return false;
+    double len2 = 0;
+    for(int k = 0; k < 3; ++k)
+      len2 += (coordinate(w, k) - coordinate(u, k)) * (coordinate(w, k) - coordinate(u, k));
+    const double len = std::sqrt(len2);
+    if(!(len > 0))
+      return false;
+    Index from = u, to = w;
+    double t = 0.5;
+    const bool u_input = !m_ws.is_surface_steiner(u), w_input = !m_ws.is_surface_steiner(w);
+    if(u_input != w_input)
+    {
+      if(!u_input)
+        std::swap(from, to);
+      t = std::ldexp(1.0, int(std::lround(std::log2(len / 2)))) / len; // within [0.35, 0.71]
+    }
+    double q[3];
+    for(int k = 0; k < 3; ++k)
+      q[k] = coordinate(from, k) + t * (coordinate(to, k) - coordinate(from, k));
+    const Index p = insert_surface_point(Point_3(q[0], q[1], q[2]), from, to);
+    if(p == no_index)
+      return false;
+    for(Index f : split_pieces(it->second, u, w, p))
+      make_delaunay(f);
+    return true;
+  }
+
+  /*!
+   * Conforming Delaunay refinement, a piece that is no face: its
+   * circumcentre is inserted in its facet, unless it lies in the diametral
+   * ball of an edge on the facet's border (or, numerically, outside the
+   * facet): those edges are appended to `encroached` for the caller to
+   * split instead (the segments first, as in Ruppert's and Shewchuk's
+   * refinement). True if a point was inserted.
+   */
+  bool split_at_circumcentre(Index id, std::vector<std::uint64_t>& encroached)
+  {
+    const Triple t = m_tri[id];
+    double a[3] = {}, e1[3] = {}, e2[3] = {};
+    for(int k = 0; k < 3; ++k)
+    {
+      a[k] = coordinate(t[0], k);
+      e1[k] = coordinate(t[1], k) - a[k];
+      e2[k] = coordinate(t[2], k) - a[k];
+    }
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if(!(nn > 0))
+      return false;
+    const double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+    // c = a + ((l1 e2 - l2 e1) x n) / (2 |n|^2)
+    const double v[3] = {l1 * e2[0] - l2 * e1[0], l1 * e2[1] - l2 * e1[1], l1 * e2[2] - l2 * e1[2]};
+    double c[3] = {v[1] * n[2] - v[2] * n[1], v[2] * n[0] - v[0] * n[2], v[0] * n[1] - v[1] * n[0]};
+    for(int k = 0; k < 3; ++k)
+      c[k] = a[k] + c[k] / (2 * nn);
+    const Index parent = m_parent[id];
+    // Encroached border edges of the facet; and the piece holding c.
+    const std::size_t before = encroached.size();
+    Index holder = no_index;
+    int on_edge = -1;
+    for(Index pid : m_of_parent[parent])
+    {
+      if(!m_alive[pid])
+        continue;
+      const Triple& s = m_tri[pid];
+      for(int k = 0; k < 3; ++k)
+      {
+        const Index x = s[k], y = s[(k + 1) % 3];
+        if(inside_facet(x, y))
+          continue;
+        double d2 = 0, r2 = 0;
+        for(int j = 0; j < 3; ++j)
+        {
+          const double mid = (coordinate(x, j) + coordinate(y, j)) / 2, half = (coordinate(y, j) - coordinate(x, j)) / 2;
+          d2 += (c[j] - mid) * (c[j] - mid);
+          r2 += half * half;
+        }
+        if(d2 < r2)
+          encroached.push_back(edge_key(x, y));
+      }
+      if(holder != no_index)
+        continue;
+      // c in piece s: on the inner side of its three edges, seen along n.
+      double w[3] = {};
+      bool inside = true;
+      for(int k = 0; k < 3 && inside; ++k)
+      {
+        const Index x = s[(k + 1) % 3], y = s[(k + 2) % 3];
+        double ex[3] = {}, ec[3] = {};
+        for(int j = 0; j < 3; ++j)
+        {
+          ex[j] = coordinate(y, j) - coordinate(x, j);
+          ec[j] = c[j] - coordinate(x, j);
+        }
+        w[k] = n[0] * (ex[1] * ec[2] - ex[2] * ec[1]) + n[1] * (ex[2] * ec[0] - ex[0] * ec[2]) +
+               n[2] * (ex[0] * ec[1] - ex[1] * ec[0]);
+        inside = w[k] >= 0;
+      }
+      if(inside)
+      {
+        holder = pid;
+        const double sum = w[0] + w[1] + w[2];
+        for(int k = 0; k < 3; ++k)
+          if(w[k] <= 1e-9 * sum)
+            on_edge = k; // c on the edge opposite corner k
+      }
+    }
+    if(encroached.size() > before)
+      return false;
+    if(holder == no_index)
+    {
+      // Outside the facet, by rounding: its longest border edge instead.
+      int longest = 0;
+      double best = -1;
+      for(int k = 0; k < 3; ++k)
+      {
+        double d2 = 0;
+        for(int j = 0; j < 3; ++j)
+          d2 += (coordinate(t[(k + 1) % 3], j) - coordinate(t[k], j)) * (coordinate(t[(k + 1) % 3], j) - coordinate(t[k], j));
+        if(d2 > best)
+        {
+          best = d2;
+          longest = k;
+        }
+      }
+      encroached.push_back(edge_key(t[longest], t[(longest + 1) % 3]));
+      return false;
+    }
+    if(on_edge >= 0)
+    {
+      const Triple& s = m_tri[holder];
+      return split_on_edge(s[(on_edge + 1) % 3], s[(on_edge + 2) % 3]);
+    }
+    const Triple s = m_tri[holder];
+    const Index p = insert_surface_point(Point_3(c[0], c[1], c[2]), s[0], s[1]);
+    if(p == no_index)
+      return false;
+    kill(holder);
+    for(int k = 0; k < 3; ++k)
+      add({s[k], s[(k + 1) % 3], p}, parent);
+    make_delaunay(parent);
     return true;
   }
 
@@ -258,12 +399,18 @@ public:
           progress = 1;
         }
     }
+    return abandon();
+  }
+
+  /// Leaves every point still on the surface there, as a Steiner point for
+  /// everything downstream (its facets are missing, and the run says so);
+  /// returns how many.
+  std::size_t abandon()
+  {
     std::size_t left = 0;
     for(Index p : m_points)
       if(m_ws.is_surface_steiner(p))
       {
-        // Still on the surface: a facet of it is missing, and the run says
-        // so; the point is a Steiner point for everything downstream.
         m_ws.set_surface_steiner(p, false);
         ++left;
       }
@@ -284,6 +431,7 @@ private:
     m_tri.push_back(t);
     m_parent.push_back(parent);
     m_alive.push_back(1);
+    m_of_parent[parent].push_back(id);
     m_hard_faces.insert(sorted_triple(t[0], t[1], t[2]));
     for(int k = 0; k < 3; ++k)
     {
@@ -319,6 +467,160 @@ private:
   }
 
   double coordinate(Index v, int k) const { return CGAL::to_double(m_ws.point(v)[k]); }
+
+  // Inserts P, a point of the surface near the vertices u and w, by a
+  // Bowyer-Watson cavity (on a face of the mesh too); returns its index,
+  // marked as a surface point, or no_index.
+  Index insert_surface_point(const Point_3& P, Index u, Index w)
+  {
+    std::vector<Index> near;
+    m_edges.segment_cavity(u, w, near);
+    if(near.empty())
+      m_ws.star(u, near);
+    return insert_near(P, near);
+  }
+
+  // The apexes x and y of the pieces `two`, (u, w, x) and (w, u, y)
+  // (no_index where there is none).
+  std::pair<Index, Index> apexes(const std::array<Index, 2>& two, Index u, Index w) const
+  {
+    Index x = no_index, y = no_index;
+    for(Index id : two)
+    {
+      const Triple& t = m_tri[id];
+      for(int k = 0; k < 3; ++k)
+        if(t[k] == u && t[(k + 1) % 3] == w)
+          x = t[(k + 2) % 3];
+        else if(t[k] == w && t[(k + 1) % 3] == u)
+          y = t[(k + 2) % 3];
+    }
+    return {x, y};
+  }
+
+  // The pieces `two` on edge (u, w) (no_index: none) each split in two at
+  // p, a point on that edge; returns their facets.
+  std::vector<Index> split_pieces(const std::array<Index, 2> two, Index u, Index w, Index p)
+  {
+    std::vector<Index> parents;
+    for(Index id : two)
+    {
+      if(id == no_index)
+        continue;
+      const Triple t = m_tri[id];
+      int k = 0;
+      while(!((t[k] == u && t[(k + 1) % 3] == w) || (t[k] == w && t[(k + 1) % 3] == u)))
+        ++k;
+      const Index a = t[k], b = t[(k + 1) % 3], x = t[(k + 2) % 3];
+      kill(id);
+      add({a, p, x}, m_parent[id]);
+      add({p, b, x}, m_parent[id]);
+      parents.push_back(m_parent[id]);
+    }
+    return parents;
+  }
+
+  // Inserts P from the cells `near` (and the cell a walk from them reaches)
+  // and marks it a surface point; its index, or no_index.
+  Index insert_near(const Point_3& P, std::vector<Index>& near)
+  {
+    if(near.empty())
+      return no_index;
+    const Index c = m_edges.walk_to(P, near.front());
+    if(c != no_index)
+      near.push_back(c);
+    if(!insert_free_point(m_ws, P, near, true))
+      return no_index;
+    const Index p = static_cast<Index>(m_ws.mesh().points.size() - 1);
+    fix(p);
+    return p;
+  }
+
+  // The pieces of facet f made Delaunay in its plane: an inner edge whose
+  // far vertex lies inside the other piece's circumcircle (by a relative
+  // margin, so that cocircular pieces do not flip back and forth) is
+  // flipped when the two pieces make a convex quadrilateral. Lawson's flips
+  // end (each raises the smallest angle); a guard bounds them anyway.
+  void make_delaunay(Index f)
+  {
+    std::vector<std::uint64_t> todo;
+    for(Index id : m_of_parent[f])
+      if(m_alive[id])
+        for(int k = 0; k < 3; ++k)
+          todo.push_back(edge_key(m_tri[id][k], m_tri[id][(k + 1) % 3]));
+    std::size_t guard = 16 * todo.size() + 64;
+    while(!todo.empty() && guard-- > 0)
+    {
+      const std::uint64_t key = todo.back();
+      todo.pop_back();
+      const auto it = m_by_edge.find(key);
+      if(it == m_by_edge.end() || it->second[0] == no_index || it->second[1] == no_index ||
+         m_parent[it->second[0]] != f || m_parent[it->second[1]] != f)
+        continue;
+      const Index u = Index(key >> 32), w = Index(key & 0xFFFFFFFFu);
+      const auto [x, y] = apexes(it->second, u, w);
+      if(x == no_index || y == no_index || x == y || m_by_edge.count(edge_key(x, y)))
+        continue;
+      if(!in_circumcircle(u, w, x, y) || !convex(u, w, x, y, it->second[0]))
+        continue;
+      const std::array<Index, 2> two = it->second;
+      kill(two[0]);
+      kill(two[1]);
+      add({u, y, x}, f);
+      add({y, w, x}, f);
+      for(const auto& e : {edge_key(u, y), edge_key(y, w), edge_key(w, x), edge_key(x, u)})
+        todo.push_back(e);
+    }
+  }
+
+  // Whether y lies inside the circumcircle of (u, w, x) (doubles, by a relative margin).
+  bool in_circumcircle(Index u, Index w, Index x, Index y) const
+  {
+    double a[3] = {}, e1[3] = {}, e2[3] = {};
+    for(int k = 0; k < 3; ++k)
+    {
+      a[k] = coordinate(u, k);
+      e1[k] = coordinate(w, k) - a[k];
+      e2[k] = coordinate(x, k) - a[k];
+    }
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if(!(nn > 0))
+      return true; // a flat piece: flipping it away can only help
+    const double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+    const double v[3] = {l1 * e2[0] - l2 * e1[0], l1 * e2[1] - l2 * e1[1], l1 * e2[2] - l2 * e1[2]};
+    const double r[3] = {(v[1] * n[2] - v[2] * n[1]) / (2 * nn), (v[2] * n[0] - v[0] * n[2]) / (2 * nn),
+                         (v[0] * n[1] - v[1] * n[0]) / (2 * nn)};
+    double r2 = 0, d2 = 0;
+    for(int k = 0; k < 3; ++k)
+    {
+      r2 += r[k] * r[k];
+      const double d = coordinate(y, k) - (a[k] + r[k]);
+      d2 += d * d;
+    }
+    return d2 < r2 * (1 - 1e-9);
+  }
+
+  // Whether the pieces (u, w, x) and (w, u, y) make a convex quadrilateral:
+  // u and w on either side of (x, y), x and y on either side of (u, w), seen
+  // along the normal of piece `id` (exact orientations with a point N off
+  // their plane).
+  bool convex(Index u, Index w, Index x, Index y, Index id) const
+  {
+    double n[3], g[3];
+    if(!m_edges.unit_normal(m_tri[id], n))
+      return false;
+    double len = 0;
+    for(int k = 0; k < 3; ++k)
+    {
+      g[k] = (coordinate(u, k) + coordinate(w, k)) / 2;
+      len = std::max(len, std::abs(coordinate(u, k) - coordinate(w, k)));
+    }
+    const Point_3 N(g[0] + len * n[0], g[1] + len * n[1], g[2] + len * n[2]);
+    const auto& P = m_ws.mesh().points;
+    const CGAL::Orientation ou = m_ws.orient(P[x], P[y], N, P[u]), ow = m_ws.orient(P[x], P[y], N, P[w]);
+    const CGAL::Orientation ox = m_ws.orient(P[u], P[w], N, P[x]), oy = m_ws.orient(P[u], P[w], N, P[y]);
+    return !(ou == CGAL::ZERO || ow == CGAL::ZERO || ou == ow || ox == CGAL::ZERO || oy == CGAL::ZERO || ox == oy);
+  }
 
   // Volume over the cube of the RMS edge length, of the cell (a, b, c, d)
   // made of points `P` (double).
@@ -563,8 +865,12 @@ private:
 
     bool done = false;
     std::vector<Triple> tris;
+    // Every push with p's star alone first (a point it takes off is then
+    // where it always was), then again letting the sides grow (below).
+    for(int attempt = 0; attempt < 2 && !done; ++attempt)
     for(int halving = 1; halving <= 40 && !done; ++halving)
     {
+      const int growth_rounds = attempt == 0 ? 0 : 32;
       const double delta = reach * std::ldexp(1.0, -halving);
       double qo[3], qi[3];
       for(int k = 0; k < 3; ++k)
@@ -574,18 +880,69 @@ private:
       }
       const Index out = m_ws.add_point(Point_3(qo[0], qo[1], qo[2]));
       const Index in = m_ws.add_point(Point_3(qi[0], qi[1], qi[2]));
+      // Each side is re-filled as a cone from its pushed point over the
+      // side's boundary. Where a cone cell is not positive (p lies almost in
+      // the plane of a link face: a near-flat cell of its star, common on
+      // the flat faces of CAD parts, blocks every push larger than p's
+      // distance to that plane), the cell beyond that face joins the side,
+      // up to `growth_rounds` times, so that the face is no longer on its
+      // boundary.
+      std::vector<Index> cells(star);
+      std::unordered_map<Index, int> region(side);
       std::vector<Cell> fresh;
-      for(Index c : star)
+      bool ok = false;
+      for(int growth = 0; growth <= growth_rounds; ++growth)
       {
-        Cell t = m.cells[c];
-        t[m.index_of(c, p)] = side[c] == out_side ? out : in;
-        fresh.push_back(t);
+        fresh.clear();
+        std::vector<std::pair<Index, int>> grow;
+        bool blocked = false;
+        for(Index c : cells)
+        {
+          const int sd = region.at(c);
+          for(int i = 0; i < 4 && !blocked; ++i)
+          {
+            const Index nb = m.neighbors[c][i];
+            const Triple f = m.face(c, i);
+            if(separators.count(f))
+              continue; // the polygons' triangles replace it
+            if(nb != no_index)
+            {
+              const auto it = region.find(nb);
+              if(it != region.end())
+              {
+                blocked = it->second != sd; // the sides meet off the pieces
+                continue;
+              }
+            }
+            Cell t = m.cells[c];
+            t[i] = sd == out_side ? out : in;
+            if(m_ws.orient(t[0], t[1], t[2], t[3]) != CGAL::POSITIVE)
+            {
+              if(nb == no_index || m_ws.is_hard_face(f))
+                blocked = true;
+              else
+                grow.emplace_back(nb, sd);
+            }
+            fresh.push_back(t);
+          }
+        }
+        if(blocked)
+          break;
+        if(grow.empty())
+        {
+          ok = true;
+          break;
+        }
+        if(cells.size() > 8 * star.size())
+          break; // grown far from p: that push will not do
+        for(const auto& g : grow)
+          if(region.emplace(g.first, g.second).second)
+            cells.push_back(g.first);
       }
       tris.clear();
-      bool ok = true;
       for(const auto& r : polygons)
         ok = ok && triangulate(r, out, in, fresh, tris);
-      if(ok && m_ws.replace(star, fresh))
+      if(ok && m_ws.replace(cells, fresh))
       {
         done = true;
         m_ws.counts().steiner_points += 2;
@@ -624,6 +981,9 @@ private:
   std::vector<char> m_alive;
   std::unordered_map<std::uint64_t, std::array<Index, 2>> m_by_edge;
   std::unordered_map<Index, std::vector<Index>> m_around; // surface point -> pieces
+  std::unordered_map<Index, std::vector<Index>> m_of_parent; // facet -> its pieces (dead ones too)
+  const Face_set m_no_faces;                                 // held while the refinement runs
+  const Edge_set m_no_edges;
   std::vector<Index> m_points;                            // surface points, in order
   std::size_t m_suppressed = 0;
   Face_set m_hard_faces;
