@@ -41,7 +41,7 @@ struct Boundary_recovery_report
   std::size_t surface_points_left = 0; ///< ... but these, when a facet stays missing
   std::size_t first_pass_missing = 0;  ///< facets the first pass left (0: no second pass)
   std::size_t second_pass_missing = 0; ///< facets the second pass left (0: no third pass)
-  std::size_t third_pass_missing = 0;  ///< facets the third pass left (0: no fourth pass)
+  std::size_t third_pass_missing = 0;  ///< facets the third pass left (0: none, or no third pass: then no fourth, unless surface_points skipped the third)
   int kept_pass = 1;                   ///< the pass whose mesh is returned (1 to 4)
   Recovery_counts counts;
 };

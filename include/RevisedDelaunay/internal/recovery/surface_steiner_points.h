@@ -277,6 +277,10 @@ public:
    */
   bool split_at_circumcentre(Index id, std::vector<std::uint64_t>& encroached)
   {
+    // An earlier split of this round may have taken the piece away, or made
+    // it a face: its circumcentre could then fall next to that split's point.
+    if(!m_alive[id] || m_ws.has_face(m_tri[id][0], m_tri[id][1], m_tri[id][2]))
+      return false;
     const Triple t = m_tri[id];
     double a[3] = {}, e1[3] = {}, e2[3] = {};
     for(int k = 0; k < 3; ++k)
@@ -930,7 +934,7 @@ private:
           break;
         if(grow.empty())
         {
-          ok = true;
+          ok = attempt == 0 || growth > 0; // else attempt 0 made this very try
           break;
         }
         if(cells.size() > 8 * star.size())
