@@ -438,7 +438,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
  *  4. no rounds: conforming_refinement() from the Delaunay mesh as given,
  *     then every point taken off.
  * Of the 8 CAD parts' 160 corpus runs the first three fail 15 (session 20),
- * all four 2 (doc/boundary_recovery.md, "Four passes"). A mesh an earlier
+ * all four 3 (doc/boundary_recovery.md, "Four passes"). A mesh an earlier
  * pass recovers is bit for bit what that pass alone gives. `surface_points`
  * (the experimental option) puts points on the surface in every pass;
  * `conforming_only` runs the fourth pass alone.
