@@ -1062,8 +1062,9 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
 // anchor.off rotated as rd_corpus's rotate1 copy (its rotation(1), to 17
 // digits, so the same bits). From the Delaunay mesh, 564 of its 1,050
 // facets are missing; the conforming refinement puts thousands of points
-// on the surface and takes every one off again (doc/boundary_recovery.md,
-// "Four passes"). Without the sliver step, which takes minutes here.
+// on the surface and takes every one off again, by a collapse where one
+// works, else by a push (doc/boundary_recovery.md, "Four passes"). Without
+// the sliver step, which takes minutes here.
 TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
 {
   Surface_mesh_3 s = rd_test::sample_surface("anchor.off");
@@ -1094,6 +1095,9 @@ TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
   EXPECT_GT(rep.surface_points_put, 0u);
   EXPECT_EQ(rep.surface_points_left, 0u);
   EXPECT_EQ(rep.facets_still_missing, 0u);
+  // A pushed point leaves two free points, a collapsed one none; the pass
+  // collapses first (9,733 points put, 11,148 free points left, session 24).
+  EXPECT_LT(rep.steiner_points, 2 * rep.surface_points_put);
   const Quality_report q = quality(res, s);
   EXPECT_TRUE(q.validity.is_valid());
   EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());

@@ -88,8 +88,9 @@ std::vector<std::uint64_t> border_edges_missing(const std::vector<Triple>& piece
  * edges that circumcentre encroaches are split. Each point is inserted
  * without constraints, so the mesh stays Delaunay, and every piece whose
  * diametral ball is empty is a face. Then every point is taken off the
- * surface (`suppress_all()`: for a point on its pieces' plane a small
- * enough push always works); one that cannot be leaves its facets missing.
+ * surface (`suppress_all()`: a collapse onto a neighbour where one is
+ * valid, else a push, which for a point on its pieces' plane always works
+ * when small enough); one that cannot be leaves its facets missing.
  * At most 256 points per facet missing plus 4,096: the refinement is
  * proven to end for facets whose angles are not small, and the bound stops
  * it where thin facets cascade.
@@ -101,6 +102,7 @@ void conforming_refinement(Recovery_workspace<GT>& ws, Edge_recovery<GT>& edges,
 {
   Surface_steiner_points<GT> surface(ws, edges, facets);
   surface.unhold();
+  surface.collapse_first();
   const std::size_t budget = 256 * missing_facets_now + 4096;
   // Input the checks should have refused (crossing facets) never converges:
   // the refinement stops once the pieces missing have not reached a new low
@@ -438,7 +440,7 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
  *  4. no rounds: conforming_refinement() from the Delaunay mesh as given,
  *     then every point taken off.
  * Of the 8 CAD parts' 160 corpus runs the first three fail 15 (session 20),
- * all four 3 (doc/boundary_recovery.md, "Four passes"). A mesh an earlier
+ * all four 1 (session 24; doc/boundary_recovery.md, "Four passes"). A mesh an earlier
  * pass recovers is bit for bit what that pass alone gives. `surface_points`
  * (the experimental option) puts points on the surface in every pass;
  * `conforming_only` runs the fourth pass alone.

@@ -18,8 +18,9 @@
 // strictly visible from p, so from points near it, and a point pushed along
 // the sum of the pieces' normals is strictly on its side of each), unless a
 // near-flat cell of its star needs a push smaller than p's rounding off the
-// plane: then the side grows past that cell's far face. `replace()` checks
-// every result exactly. What is not proven is that the third pass's halving
+// plane: then the side grows past that cell's far face. The fourth pass
+// first tries to collapse p onto a vertex of its polygons, which leaves no
+// point at all. `replace()` checks every result exactly. What is not proven is that the third pass's halving
 // ends with every piece a face (doc/boundary_recovery.md, "Points on the
 // surface, then off it"); the fourth's refinement ends for facets without
 // small angles ("Four passes").
@@ -218,6 +219,9 @@ public:
    * pieces again, for the suppression.
    */
   void unhold() { m_ws.set_hard(m_no_faces, m_no_edges); }
+  /// Suppression tries collapse() before the pushes: on the fourth pass's
+  /// meshes it takes about 40% of the points off with no free point left.
+  void collapse_first() { m_collapse_first = true; }
   void hold() { m_ws.set_hard(m_hard_faces, m_hard_edges); }
 
   /// Whether piece edge (u, w) exists (is an edge of some alive piece).
@@ -282,23 +286,9 @@ public:
     if(!m_alive[id] || m_ws.has_face(m_tri[id][0], m_tri[id][1], m_tri[id][2]))
       return false;
     const Triple t = m_tri[id];
-    double a[3] = {}, e1[3] = {}, e2[3] = {};
-    for(int k = 0; k < 3; ++k)
-    {
-      a[k] = coordinate(t[0], k);
-      e1[k] = coordinate(t[1], k) - a[k];
-      e2[k] = coordinate(t[2], k) - a[k];
-    }
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-    if(!(nn > 0))
+    double c[3], n[3];
+    if(!circumcentre(t[0], t[1], t[2], c, n))
       return false;
-    const double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-    // c = a + ((l1 e2 - l2 e1) x n) / (2 |n|^2)
-    const double v[3] = {l1 * e2[0] - l2 * e1[0], l1 * e2[1] - l2 * e1[1], l1 * e2[2] - l2 * e1[2]};
-    double c[3] = {v[1] * n[2] - v[2] * n[1], v[2] * n[0] - v[0] * n[2], v[0] * n[1] - v[1] * n[0]};
-    for(int k = 0; k < 3; ++k)
-      c[k] = a[k] + c[k] / (2 * nn);
     const Index parent = m_parent[id];
     // Encroached border edges of the facet; and the piece holding c.
     const std::size_t before = encroached.size();
@@ -451,6 +441,12 @@ private:
   void kill(Index id)
   {
     m_alive[id] = 0;
+    // Only the living pieces stay listed (in order): a facet refined many
+    // times would otherwise make every scan of its pieces quadratic.
+    auto& own = m_of_parent[m_parent[id]];
+    const auto at = std::find(own.begin(), own.end(), id);
+    if(at != own.end())
+      own.erase(at);
     const Triple& t = m_tri[id];
     m_hard_faces.erase(sorted_triple(t[0], t[1], t[2]));
     for(int k = 0; k < 3; ++k)
@@ -579,6 +575,25 @@ private:
   // Whether y lies inside the circumcircle of (u, w, x) (doubles, by a relative margin).
   bool in_circumcircle(Index u, Index w, Index x, Index y) const
   {
+    double c[3], n[3], r2 = 0;
+    if(!circumcentre(u, w, x, c, n, &r2))
+      return true; // a flat piece: flipping it away can only help
+    double d2 = 0;
+    for(int k = 0; k < 3; ++k)
+    {
+      const double d = coordinate(y, k) - c[k];
+      d2 += d * d;
+    }
+    return d2 < r2 * (1 - 1e-9);
+  }
+
+  // The circumcentre c of the triangle (u, w, x) and its (unnormalized)
+  // normal n, in doubles: c = u + ((l1 e2 - l2 e1) x n) / (2 |n|^2), with
+  // e1 = w - u, e2 = x - u and l1, l2 their squared lengths; the squared
+  // radius in `r2` if asked. Doubles are enough: c is a candidate that the
+  // exact insertion then checks. False for a flat triangle.
+  bool circumcentre(Index u, Index w, Index x, double c[3], double n[3], double* r2 = nullptr) const
+  {
     double a[3] = {}, e1[3] = {}, e2[3] = {};
     for(int k = 0; k < 3; ++k)
     {
@@ -586,22 +601,23 @@ private:
       e1[k] = coordinate(w, k) - a[k];
       e2[k] = coordinate(x, k) - a[k];
     }
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
     const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
     if(!(nn > 0))
-      return true; // a flat piece: flipping it away can only help
+      return false;
     const double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
     const double v[3] = {l1 * e2[0] - l2 * e1[0], l1 * e2[1] - l2 * e1[1], l1 * e2[2] - l2 * e1[2]};
-    const double r[3] = {(v[1] * n[2] - v[2] * n[1]) / (2 * nn), (v[2] * n[0] - v[0] * n[2]) / (2 * nn),
-                         (v[0] * n[1] - v[1] * n[0]) / (2 * nn)};
-    double r2 = 0, d2 = 0;
+    const double r[3] = {v[1] * n[2] - v[2] * n[1], v[2] * n[0] - v[0] * n[2], v[0] * n[1] - v[1] * n[0]};
     for(int k = 0; k < 3; ++k)
     {
-      r2 += r[k] * r[k];
-      const double d = coordinate(y, k) - (a[k] + r[k]);
-      d2 += d * d;
+      const double rk = r[k] / (2 * nn);
+      c[k] = a[k] + rk;
+      if(r2)
+        *r2 += rk * rk;
     }
-    return d2 < r2 * (1 - 1e-9);
+    return true;
   }
 
   // Whether the pieces (u, w, x) and (w, u, y) make a convex quadrilateral:
@@ -867,6 +883,9 @@ private:
       m_hard_edges.erase(e);
     m_ws.set_surface_steiner(p, false);
 
+    // The fourth pass's many points: a collapse adds none where it works.
+    if(m_collapse_first && collapse(p, star, fan, ids, polygons))
+      return true;
     bool done = false;
     std::vector<Triple> tris;
     // Every push with p's star alone first (a point it takes off is then
@@ -891,8 +910,11 @@ private:
       // distance to that plane), the cell beyond that face joins the side,
       // up to `growth_rounds` times, so that the face is no longer on its
       // boundary.
-      std::vector<Index> cells(star);
-      std::unordered_map<Index, int> region(side);
+      // The star and its sides as they are, copied only once a side grows.
+      std::vector<Index> grown_cells;
+      std::unordered_map<Index, int> grown_region;
+      const std::vector<Index>* cells_of = &star;
+      const std::unordered_map<Index, int>* region_of = &side;
       std::vector<Cell> fresh;
       bool ok = false;
       for(int growth = 0; growth <= growth_rounds; ++growth)
@@ -900,6 +922,8 @@ private:
         fresh.clear();
         std::vector<std::pair<Index, int>> grow;
         bool blocked = false;
+        const std::vector<Index>& cells = *cells_of;
+        const std::unordered_map<Index, int>& region = *region_of;
         for(Index c : cells)
         {
           const int sd = region.at(c);
@@ -937,16 +961,23 @@ private:
           ok = attempt == 0 || growth > 0; // else attempt 0 made this very try
           break;
         }
-        if(cells.size() > 8 * star.size())
+        if(cells.size() > 8 * star.size() || growth == growth_rounds)
           break; // grown far from p: that push will not do
+        if(cells_of == &star)
+        {
+          grown_cells = star;
+          grown_region = side;
+          cells_of = &grown_cells;
+          region_of = &grown_region;
+        }
         for(const auto& g : grow)
-          if(region.emplace(g.first, g.second).second)
-            cells.push_back(g.first);
+          if(grown_region.emplace(g.first, g.second).second)
+            grown_cells.push_back(g.first);
       }
       tris.clear();
       for(const auto& r : polygons)
         ok = ok && triangulate(r, out, in, fresh, tris);
-      if(ok && m_ws.replace(cells, fresh))
+      if(ok && m_ws.replace(*cells_of, fresh))
       {
         done = true;
         m_ws.counts().steiner_points += 2;
@@ -978,6 +1009,60 @@ private:
     return true;
   }
 
+  // p (already off the hard sets) collapses onto x, a vertex of every
+  // polygon it leaves, nearest first: its star's cells with p replaced by
+  // x, those with x gone, checked exactly by replace() (so the link
+  // condition too); p's pieces become x's fan over the polygons. It adds
+  // no point, where a push adds two.
+  bool collapse(Index p, const std::vector<Index>& star, const std::vector<Triple>& fan, const std::vector<Index>& ids,
+                const std::vector<std::vector<Index>>& polygons)
+  {
+    const auto& m = m_ws.mesh();
+    std::vector<std::pair<double, Index>> targets;
+    for(Index x : polygons.front())
+    {
+      bool everywhere = true;
+      for(const auto& r : polygons)
+        everywhere = everywhere && std::find(r.begin(), r.end(), x) != r.end();
+      if(!everywhere)
+        continue;
+      double d2 = 0;
+      for(int k = 0; k < 3; ++k)
+        d2 += (coordinate(x, k) - coordinate(p, k)) * (coordinate(x, k) - coordinate(p, k));
+      targets.emplace_back(d2, x);
+    }
+    std::sort(targets.begin(), targets.end());
+    std::vector<Cell> fresh;
+    for(const auto& target : targets)
+    {
+      const Index x = target.second;
+      fresh.clear();
+      for(Index c : star)
+      {
+        Cell t = m.cells[c];
+        if(std::find(t.begin(), t.end(), x) != t.end())
+          continue;
+        for(Index& v : t)
+          if(v == p)
+            v = x;
+        fresh.push_back(t);
+      }
+      if(!m_ws.replace(star, fresh))
+        continue;
+      --m_ws.counts().free_points_dropped; // p, which is no free point
+      std::vector<Index> parent_of_piece;
+      for(Index id : ids)
+        parent_of_piece.push_back(m_parent[id]);
+      for(Index id : ids)
+        kill(id);
+      for(std::size_t k = 0; k < fan.size(); ++k)
+        if(fan[k][1] != x && fan[k][2] != x)
+          add({x, fan[k][1], fan[k][2]}, parent_of_piece[k]);
+      return true;
+    }
+    return false;
+  }
+
   Recovery_workspace<GT>& m_ws;
   Edge_recovery<GT>& m_edges;
   std::vector<Triple> m_tri;
@@ -985,11 +1070,12 @@ private:
   std::vector<char> m_alive;
   std::unordered_map<std::uint64_t, std::array<Index, 2>> m_by_edge;
   std::unordered_map<Index, std::vector<Index>> m_around; // surface point -> pieces
-  std::unordered_map<Index, std::vector<Index>> m_of_parent; // facet -> its pieces (dead ones too)
+  std::unordered_map<Index, std::vector<Index>> m_of_parent; // facet -> its living pieces
   const Face_set m_no_faces;                                 // held while the refinement runs
   const Edge_set m_no_edges;
   std::vector<Index> m_points;                            // surface points, in order
   std::size_t m_suppressed = 0;
+  bool m_collapse_first = false;
   Face_set m_hard_faces;
   Edge_set m_hard_edges;
 };
