@@ -105,14 +105,14 @@ def main():
                 plots.append(f"'{name}' using 1:2 with {style} lt {i + 1} pt {7 if keep else 5} title '{title}'")
         script = "\n".join(
             [
-                "set terminal pngcairo size 1100,750 font ',11'",
+                "set terminal pngcairo noenhanced size 1100,750 font ',11'",
                 f"set output '{sys.argv[2]}'",
                 "set logscale xy",
                 "set grid",
-                "set key top left",
+                "set key bottom right",
                 "set xlabel 'output tets'",
                 "set ylabel 'wall time of the process [s]'",
-                "set title 'Time against tets (bench\\_scaling; elephant subdivided 0-3 times, g doubled per level)'",
+                "set title 'Time against tets (bench_scaling; elephant subdivided 0-3 times, g doubled per level)'",
                 "plot " + ", \\\n  ".join(plots),
             ]
         )
