@@ -33,7 +33,7 @@ const char* usage =
     "usage: rd_corpus [options] INPUT...\n"
     "  --granularity LIST     comma-separated granularities (default: 5,10,20,40)\n"
     "  --variants LIST        comma-separated copies: original, rotate1, rotate2, scale1e-3, scale1e3\n"
-    "                         (default: all five)\n"
+    "                         (default: all five); rotateN, for any N, is the rotation of seed N\n"
     "  --algorithms LIST      revised,space (default: both)\n"
     "  --quiet                only the failures and the summary\n"
     "  --save-copies DIR      write each rotated or scaled copy to DIR (OFF, 17 digits), to rerun it\n"
@@ -78,10 +78,9 @@ Surface_mesh_3 make_variant(const Surface_mesh_3& surface, const std::string& va
     return copy;
   std::array<std::array<double, 3>, 3> m{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   double scale = 1;
-  if(variant == "rotate1")
-    m = rotation(1);
-  else if(variant == "rotate2")
-    m = rotation(2);
+  const std::string digits = variant.size() > 6 && variant.compare(0, 6, "rotate") == 0 ? variant.substr(6) : "";
+  if(!digits.empty() && digits.size() <= 9 && digits.find_first_not_of("0123456789") == std::string::npos)
+    m = rotation(unsigned(std::stoul(digits))); // rotate1 and rotate2 are the defaults; any seed works
   else if(variant == "scale1e-3")
     scale = 1e-3;
   else if(variant == "scale1e3")
