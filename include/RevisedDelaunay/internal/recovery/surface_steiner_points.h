@@ -468,6 +468,14 @@ private:
 
   double coordinate(Index v, int k) const { return CGAL::to_double(m_ws.point(v)[k]); }
 
+  double squared_distance(Index a, Index b) const
+  {
+    double d2 = 0;
+    for(int k = 0; k < 3; ++k)
+      d2 += (coordinate(a, k) - coordinate(b, k)) * (coordinate(a, k) - coordinate(b, k));
+    return d2;
+  }
+
   // Inserts P, a point of the surface near the vertices u and w, by a
   // Bowyer-Watson cavity (on a face of the mesh too); returns its index,
   // marked as a surface point, or no_index.
@@ -816,12 +824,7 @@ private:
         for(int k = 0; k < 3; ++k)
           n[k] += c[k];
       for(Index x : {t[1], t[2]})
-      {
-        double d2 = 0;
-        for(int k = 0; k < 3; ++k)
-          d2 += (coordinate(x, k) - coordinate(p, k)) * (coordinate(x, k) - coordinate(p, k));
-        reach = std::min(reach, std::sqrt(d2));
-      }
+        reach = std::min(reach, std::sqrt(squared_distance(x, p)));
     }
     const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if(!(nl > 0) || !(reach > 0) || !std::isfinite(reach))
@@ -1026,10 +1029,7 @@ private:
         everywhere = everywhere && std::find(r.begin(), r.end(), x) != r.end();
       if(!everywhere)
         continue;
-      double d2 = 0;
-      for(int k = 0; k < 3; ++k)
-        d2 += (coordinate(x, k) - coordinate(p, k)) * (coordinate(x, k) - coordinate(p, k));
-      targets.emplace_back(d2, x);
+      targets.emplace_back(squared_distance(x, p), x);
     }
     std::sort(targets.begin(), targets.end());
     std::vector<Cell> fresh;
@@ -1050,14 +1050,11 @@ private:
       if(!m_ws.replace(star, fresh))
         continue;
       --m_ws.counts().free_points_dropped; // p, which is no free point
-      std::vector<Index> parent_of_piece;
       for(Index id : ids)
-        parent_of_piece.push_back(m_parent[id]);
-      for(Index id : ids)
-        kill(id);
+        kill(id); // a dead piece keeps its parent
       for(std::size_t k = 0; k < fan.size(); ++k)
         if(fan[k][1] != x && fan[k][2] != x)
-          add({x, fan[k][1], fan[k][2]}, parent_of_piece[k]);
+          add({x, fan[k][1], fan[k][2]}, m_parent[ids[k]]);
       return true;
     }
     return false;
