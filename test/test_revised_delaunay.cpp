@@ -1065,12 +1065,12 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
 // on the surface and takes every one off again, by a collapse where one
 // works, else by a push (doc/boundary_recovery.md, "Four passes"). Without
 // the sliver step, which takes minutes here.
-TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
+// CGAL sample `name` rotated by r, row by row in doubles as rd_corpus and
+// scripts/profile/rotate_off.py compute their copies (the same bits), then
+// checked as rd_corpus checks them.
+static Surface_mesh_3 rotated_sample(const char* name, const double r[3][3])
 {
-  Surface_mesh_3 s = rd_test::sample_surface("anchor.off");
-  const double r[3][3] = {{-0.22618093187698474, -0.95265981452521387, 0.20317840398045178},
-                          {-0.56098024826145898, -0.043127223640922363, -0.82670502819417857},
-                          {0.79633117929399844, -0.30096398517066913, -0.52466878362869895}};
+  Surface_mesh_3 s = rd_test::sample_surface(name);
   for(auto v : s.vertices())
   {
     const auto& p = s.point(v);
@@ -1081,13 +1081,67 @@ TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
     s.point(v) = Surface_mesh_3::Point(y[0], y[1], y[2]);
   }
   Surface_input_report input;
-  s = rd_test::prepare_surface(s, Surface_input_options(), &input); // as rd_corpus checks its copies
+  return rd_test::prepare_surface(s, Surface_input_options(), &input);
+}
+
+// The OFF file `name` of CGAL's samples rotated by r as
+// scripts/profile/rotate_off.py writes it (the rotation of the file's
+// vertices in its order, to 17 digits), read back as rd_mesh reads it.
+static Surface_mesh_3 rotated_off_file(const char* name, const double r[3][3])
+{
+  std::ifstream in(std::string(RD_DATA_DIR) + "/meshes/" + name);
+  std::string magic;
+  std::size_t nv = 0, nf = 0, ne = 0;
+  in >> magic >> nv >> nf >> ne;
+  EXPECT_EQ(magic, "OFF");
+  const std::filesystem::path copy = std::filesystem::temp_directory_path() / ("rd_rotated_" + std::string(name));
+  {
+    std::ofstream out(copy);
+    out << "OFF\n" << nv << ' ' << nf << " 0\n";
+    char line[128];
+    for(std::size_t k = 0; k < nv; ++k)
+    {
+      double x[3];
+      in >> x[0] >> x[1] >> x[2];
+      double y[3];
+      for(int i = 0; i < 3; ++i)
+        y[i] = r[i][0] * x[0] + r[i][1] * x[1] + r[i][2] * x[2];
+      std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", y[0], y[1], y[2]);
+      out << line;
+    }
+    for(std::size_t k = 0; k < nf; ++k)
+    {
+      std::size_t n = 0;
+      in >> n;
+      out << n;
+      for(std::size_t j = 0, v = 0; j < n && in >> v; ++j)
+        out << ' ' << v;
+      out << '\n';
+    }
+  }
+  Surface_mesh_3 s = rd_test::read_surface(copy.string());
+  std::filesystem::remove(copy);
+  return s;
+}
+
+// The recovery's fourth pass alone at g = 20, without the sliver step.
+static Mesh_result_3<> conforming_pass_alone(const Surface_mesh_3& s, Revised_delaunay_report& rep)
+{
   Revised_delaunay_options o;
   o.granularity = 20;
   o.conforming_recovery = true;
   o.eliminate_slivers = false;
+  return revised_delaunay_mesh_3(s, o, &rep);
+}
+
+TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
+{
+  const double r[3][3] = {{-0.22618093187698474, -0.95265981452521387, 0.20317840398045178},
+                          {-0.56098024826145898, -0.043127223640922363, -0.82670502819417857},
+                          {0.79633117929399844, -0.30096398517066913, -0.52466878362869895}};
+  const Surface_mesh_3 s = rotated_sample("anchor.off", r);
   Revised_delaunay_report rep;
-  const Mesh_result_3<> res = revised_delaunay_mesh_3(s, o, &rep);
+  const Mesh_result_3<> res = conforming_pass_alone(s, rep);
   EXPECT_EQ(res.status, Mesh_status::success) << res.failure;
   EXPECT_TRUE(res.missing_facets.empty());
   EXPECT_TRUE(res.missing_vertices.empty());
@@ -1098,6 +1152,59 @@ TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
   // A pushed point leaves two free points, a collapsed one none; the pass
   // collapses first (9,733 points put, 11,148 free points left, session 24).
   EXPECT_LT(rep.steiner_points, 2 * rep.surface_points_put);
+  const Quality_report q = quality(res, s);
+  EXPECT_TRUE(q.validity.is_valid());
+  EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());
+  EXPECT_NEAR(q.volume_error, 0, 1e-9);
+}
+
+// The fourth pass's collapses never make a flat piece. anchor.off as
+// rd_corpus's rotate3 copy: a point split off the edge (u, w) of a flat
+// face collapsed a neighbour onto w and made the piece (w, u, p), flat but
+// for rounding; p's polygon in that facet was then the edge (u, w) alone,
+// and no collapse or push could take p off (1 point left, 3 facets
+// missing, session 25). Only the fourth pass, without the sliver step.
+TEST(BoundaryRecovery, ConformingPassMakesNoFlatPiece)
+{
+  const double r[3][3] = {{0.79575749720781463, 0.60482819699272428, -0.030868394193500695},
+                          {0.57654874563309533, -0.7409790800620093, 0.34429863028970059},
+                          {0.18536868545269247, -0.29177535028338158, -0.93835259653317538}};
+  const Surface_mesh_3 s = rotated_sample("anchor.off", r);
+  Revised_delaunay_report rep;
+  const Mesh_result_3<> res = conforming_pass_alone(s, rep);
+  EXPECT_EQ(res.status, Mesh_status::success) << res.failure;
+  EXPECT_GT(rep.surface_points_put, 1000u);
+  EXPECT_EQ(rep.surface_points_left, 0u);
+  EXPECT_EQ(rep.facets_still_missing, 0u);
+  const Quality_report q = quality(res, s);
+  EXPECT_TRUE(q.validity.is_valid());
+  EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());
+}
+
+// The fourth pass's refinement outlasts a cascade at a small angle.
+// rotor_small.off rotated by scripts/profile/rotate_off.py seed 4: the
+// first three passes leave 2 facets; in the fourth, one or two pieces next
+// to one input vertex took a point a round for more than 32 rounds
+// without a new low, where the refinement gave up and left some 10,000
+// points on the surface; it ends within 256 (session 25). All four
+// passes, as a user runs them, without the sliver step.
+TEST(BoundaryRecovery, ConformingPassOutlastsACascade)
+{
+  const double r[3][3] = {{-0.14525037474583202, 0.9632077148557634, -0.22612657225220956},
+                          {0.5075449811029697, 0.26872618510437274, 0.8186478666657824},
+                          {0.8492940720347585, 0.004139502577453713, -0.527903820525131}};
+  const Surface_mesh_3 s = rotated_off_file("rotor_small.off", r);
+  Revised_delaunay_options o;
+  o.granularity = 20;
+  o.eliminate_slivers = false;
+  Revised_delaunay_report rep;
+  const Mesh_result_3<> res = revised_delaunay_mesh_3(s, o, &rep);
+  EXPECT_EQ(res.status, Mesh_status::success) << res.failure;
+  EXPECT_EQ(rep.kept_pass, 4);
+  EXPECT_GT(rep.first_pass_missing, 0u);
+  EXPECT_EQ(rep.surface_points_left, 0u);
+  EXPECT_EQ(rep.facets_still_missing, 0u);
+  EXPECT_TRUE(res.missing_facets.empty());
   const Quality_report q = quality(res, s);
   EXPECT_TRUE(q.validity.is_valid());
   EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());

@@ -106,7 +106,11 @@ void conforming_refinement(Recovery_workspace<GT>& ws, Edge_recovery<GT>& edges,
   const std::size_t budget = 256 * missing_facets_now + 4096;
   // Input the checks should have refused (crossing facets) never converges:
   // the refinement stops once the pieces missing have not reached a new low
-  // in 32 rounds, or outnumber 16 per facet missing at the start plus 1,024.
+  // in 256 rounds, or outnumber 16 per facet missing at the start plus 1,024.
+  // A cascade of one or two pieces at a small angle of the input can take
+  // a point a round for tens of rounds without a new low, and then end
+  // (oblong rotated by rotate_off.py seed 4 at g = 20: 73 rounds, where a
+  // limit of 32 gave up and left 9,274 points on the surface).
   const std::size_t diverged = 16 * missing_facets_now + 1024;
   std::size_t lowest = std::numeric_limits<std::size_t>::max(), since_lowest = 0;
   bool converged = false;
@@ -134,7 +138,7 @@ void conforming_refinement(Recovery_workspace<GT>& ws, Edge_recovery<GT>& edges,
       lowest = missing.size();
       since_lowest = 0;
     }
-    if(++since_lowest > 32 || missing.size() > diverged)
+    if(++since_lowest > 256 || missing.size() > diverged)
       break;
     ++report.split_passes;
     std::vector<std::uint64_t> cut = border_edges_missing(pieces, missing, surface, ws);
@@ -440,7 +444,8 @@ std::vector<Index> recover_boundary_pass(Working_mesh<Point_3>& m, const std::ve
  *  4. no rounds: conforming_refinement() from the Delaunay mesh as given,
  *     then every point taken off.
  * Of the 8 CAD parts' 160 corpus runs the first three fail 15 (session 20),
- * all four 1 (session 24; doc/boundary_recovery.md, "Four passes"). A mesh an earlier
+ * all four 1 (session 24), which session 25's mends keep
+ * (doc/boundary_recovery.md, "Four passes"). A mesh an earlier
  * pass recovers is bit for bit what that pass alone gives. `surface_points`
  * (the experimental option) puts points on the surface in every pass;
  * `conforming_only` runs the fourth pass alone.

@@ -628,12 +628,35 @@ private:
     return true;
   }
 
+  // Whether the triangle (a, b, c) is flat to rounding: twice its area
+  // under a billionth of its longest edge squared. A point split off an
+  // edge of a facet is only rounded onto it, so exact orientations call
+  // the triangle it makes with that edge's ends a proper one.
+  bool nearly_flat(Index a, Index b, Index c) const
+  {
+    double e1[3] = {}, e2[3] = {}, e3[3] = {};
+    for(int k = 0; k < 3; ++k)
+    {
+      e1[k] = coordinate(b, k) - coordinate(a, k);
+      e2[k] = coordinate(c, k) - coordinate(a, k);
+      e3[k] = coordinate(c, k) - coordinate(b, k);
+    }
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    auto sq = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+    const double longest = std::max({sq(e1), sq(e2), sq(e3)});
+    return !(std::sqrt(sq(n)) > 1e-9 * longest);
+  }
+
   // Whether the pieces (u, w, x) and (w, u, y) make a convex quadrilateral:
   // u and w on either side of (x, y), x and y on either side of (u, w), seen
   // along the normal of piece `id` (exact orientations with a point N off
-  // their plane).
+  // their plane), and neither new piece is nearly flat: a flip to one would
+  // leave a point on a facet's edge with a polygon of two vertices, which
+  // no suppression can take off (anchor rotate3 at g = 20, session 25).
   bool convex(Index u, Index w, Index x, Index y, Index id) const
   {
+    if(nearly_flat(u, y, x) || nearly_flat(y, w, x))
+      return false;
     double n[3], g[3];
     if(!m_edges.unit_normal(m_tri[id], n))
       return false;
@@ -1036,6 +1059,14 @@ private:
     for(const auto& target : targets)
     {
       const Index x = target.second;
+      // x's fan must be proper pieces: a flat one (x on a line with a point
+      // split off a facet's edge) is a face by rounding only, and its point
+      // could never be taken off again (anchor rotate3 at g = 20).
+      bool flat = false;
+      for(const Triple& t : fan)
+        flat = flat || (t[1] != x && t[2] != x && nearly_flat(x, t[1], t[2]));
+      if(flat)
+        continue;
       fresh.clear();
       for(Index c : star)
       {
