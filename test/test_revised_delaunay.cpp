@@ -1124,14 +1124,25 @@ static Surface_mesh_3 rotated_off_file(const char* name, const double r[3][3])
   return s;
 }
 
-// The recovery's fourth pass alone at g = 20, without the sliver step.
-static Mesh_result_3<> conforming_pass_alone(const Surface_mesh_3& s, Revised_delaunay_report& rep)
+// The recovery's fourth pass alone at g = 20, without the sliver step
+// unless asked.
+static Mesh_result_3<> conforming_pass_alone(const Surface_mesh_3& s, Revised_delaunay_report& rep,
+                                             bool slivers = false)
 {
   Revised_delaunay_options o;
   o.granularity = 20;
   o.conforming_recovery = true;
-  o.eliminate_slivers = false;
+  o.eliminate_slivers = slivers;
   return revised_delaunay_mesh_3(s, o, &rep);
+}
+
+// anchor.off as rd_corpus's rotate3 copy.
+static Surface_mesh_3 anchor_rotate3()
+{
+  const double r[3][3] = {{0.79575749720781463, 0.60482819699272428, -0.030868394193500695},
+                          {0.57654874563309533, -0.7409790800620093, 0.34429863028970059},
+                          {0.18536868545269247, -0.29177535028338158, -0.93835259653317538}};
+  return rotated_sample("anchor.off", r);
 }
 
 TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
@@ -1166,10 +1177,7 @@ TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
 // missing, session 25). Only the fourth pass, without the sliver step.
 TEST(BoundaryRecovery, ConformingPassMakesNoFlatPiece)
 {
-  const double r[3][3] = {{0.79575749720781463, 0.60482819699272428, -0.030868394193500695},
-                          {0.57654874563309533, -0.7409790800620093, 0.34429863028970059},
-                          {0.18536868545269247, -0.29177535028338158, -0.93835259653317538}};
-  const Surface_mesh_3 s = rotated_sample("anchor.off", r);
+  const Surface_mesh_3 s = anchor_rotate3();
   Revised_delaunay_report rep;
   const Mesh_result_3<> res = conforming_pass_alone(s, rep);
   EXPECT_EQ(res.status, Mesh_status::success) << res.failure;
@@ -1179,6 +1187,25 @@ TEST(BoundaryRecovery, ConformingPassMakesNoFlatPiece)
   const Quality_report q = quality(res, s);
   EXPECT_TRUE(q.validity.is_valid());
   EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());
+}
+
+// The sliver step collapses the fourth pass's crowd of free points before
+// it moves them (Sliver_options::collapses_first): on anchor rotate3 the
+// moves first left 2,428 tets under 5 degrees and a worst angle of 5e-10
+// degrees; collapses first leave 37 and 2.0 degrees (session 25).
+TEST(BoundaryRecovery, FourthPassMeshLosesItsCrowdOfFreePoints)
+{
+  const Surface_mesh_3 s = anchor_rotate3();
+  Revised_delaunay_report rep;
+  const Mesh_result_3<> res = conforming_pass_alone(s, rep, true);
+  ASSERT_EQ(res.status, Mesh_status::success) << res.failure;
+  EXPECT_EQ(rep.kept_pass, 4);
+  EXPECT_GT(rep.sliver_collapses, 1000u);
+  const Quality_report q = quality(res, s);
+  EXPECT_TRUE(q.validity.is_valid());
+  EXPECT_EQ(q.input_facets_preserved, s.number_of_faces());
+  EXPECT_LT(q.slivers_min_dihedral_below_5, 200u);
+  EXPECT_GT(q.min_dihedral, 0.5);
 }
 
 // The fourth pass's refinement outlasts a cascade at a small angle.

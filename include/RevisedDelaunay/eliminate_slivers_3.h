@@ -71,6 +71,12 @@ struct Sliver_options
   /// Free vertices that are no input point (`input_vertex` no_index)
   /// collapsed onto a neighbour when that beats moving them.
   bool collapses = true;
+  /// The collapse tried before the moves, not after them: for a mesh whose
+  /// free points crowd the boundary, as the recovery's fourth pass leaves
+  /// them (two pushed points for each point taken off the surface), where a
+  /// move that barely raises the worst angle would keep a point better
+  /// gone. The revised mesher sets it on the meshes of that pass only.
+  bool collapses_first = false;
   /// A boundary vertex whose neighbours are all on the boundary is linked to
   /// an interior vertex by a 2-3 flip across an inner face of its star, or
   /// by an interior point in its star (no tet under `min_dihedral_deg` made,
@@ -1616,6 +1622,12 @@ private:
       // Moves only raise angles, so a tet marked by the edge SD alone is
       // left to the flips.
       bool limited = false;
+      if(m_options.collapses && m_options.collapses_first && ws.min_dihedral(c) < m_min_dihedral &&
+         try_collapse(ws, c, q, r))
+      {
+        ++changes;
+        continue;
+      }
       if(ws.min_dihedral(c) < m_min_dihedral && try_moves(ws, c, q, r, limited))
       {
         ++changes;

@@ -719,6 +719,10 @@ private:
         protect[v] = true;
     Sliver_options so;
     so.secure_boundary_pushes = m_options.secure_boundary_pushes;
+    // The fourth pass's free points crowd the surface: collapses first
+    // (anchor rotated by rd_corpus's rotate3 at g = 20: 37 tets under 5
+    // degrees instead of 2,428, the worst 2.0 degrees instead of 5e-10).
+    so.collapses_first = m_report.kept_pass == 4;
     const Sliver_elimination_report sr = eliminate_slivers_3(m_mesh, so, &protect, m_visitor);
     m_report.sliver_flips = sr.flips_23 + sr.flips_32 + sr.flips_44;
     m_report.sliver_edge_removals = sr.edge_removals;
