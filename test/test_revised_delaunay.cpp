@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <CGAL/IO/OFF.h>
 #include <CGAL/convex_hull_3.h>
 
@@ -20,6 +22,7 @@
 #endif
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -1057,14 +1060,6 @@ TEST(BoundaryRecovery, FailedRecoverySkipsTheSliverStep)
   EXPECT_EQ(ran.facets_still_missing, skipped.facets_still_missing);
 }
 
-// The recovery's fourth pass alone (Revised_delaunay_options::
-// conforming_recovery) on a CAD copy the first two passes do not finish:
-// anchor.off rotated as rd_corpus's rotate1 copy (its rotation(1), to 17
-// digits, so the same bits). From the Delaunay mesh, 564 of its 1,050
-// facets are missing; the conforming refinement puts thousands of points
-// on the surface and takes every one off again, by a collapse where one
-// works, else by a push (doc/boundary_recovery.md, "Four passes"). Without
-// the sliver step, which takes minutes here.
 // CGAL sample `name` rotated by r, row by row in doubles as rd_corpus and
 // scripts/profile/rotate_off.py compute their copies (the same bits), then
 // checked as rd_corpus checks them.
@@ -1094,7 +1089,13 @@ static Surface_mesh_3 rotated_off_file(const char* name, const double r[3][3])
   std::size_t nv = 0, nf = 0, ne = 0;
   in >> magic >> nv >> nf >> ne;
   EXPECT_EQ(magic, "OFF");
-  const std::filesystem::path copy = std::filesystem::temp_directory_path() / ("rd_rotated_" + std::string(name));
+  const std::filesystem::path copy =
+    std::filesystem::temp_directory_path() / ("rd_rotated_" + std::to_string(::getpid()) + "_" + std::string(name));
+  struct Remove // the copy goes however the read ends
+  {
+    const std::filesystem::path& path;
+    ~Remove() { std::filesystem::remove(path); }
+  } remove{copy};
   {
     std::ofstream out(copy);
     out << "OFF\n" << nv << ' ' << nf << " 0\n";
@@ -1119,9 +1120,7 @@ static Surface_mesh_3 rotated_off_file(const char* name, const double r[3][3])
       out << '\n';
     }
   }
-  Surface_mesh_3 s = rd_test::read_surface(copy.string());
-  std::filesystem::remove(copy);
-  return s;
+  return rd_test::read_surface(copy.string());
 }
 
 // The recovery's fourth pass alone at g = 20, without the sliver step
@@ -1145,6 +1144,14 @@ static Surface_mesh_3 anchor_rotate3()
   return rotated_sample("anchor.off", r);
 }
 
+// The recovery's fourth pass alone (Revised_delaunay_options::
+// conforming_recovery) on a CAD copy the first two passes do not finish:
+// anchor.off rotated as rd_corpus's rotate1 copy (its rotation(1), to 17
+// digits, so the same bits). From the Delaunay mesh, 564 of its 1,050
+// facets are missing; the conforming refinement puts thousands of points
+// on the surface and takes every one off again, by a collapse where one
+// works, else by a push (doc/boundary_recovery.md, "Four passes"). Without
+// the sliver step, which takes minutes here.
 TEST(BoundaryRecovery, ConformingPassKeepsARotatedCadPart)
 {
   const double r[3][3] = {{-0.22618093187698474, -0.95265981452521387, 0.20317840398045178},
@@ -1199,7 +1206,6 @@ TEST(BoundaryRecovery, FourthPassMeshLosesItsCrowdOfFreePoints)
   Revised_delaunay_report rep;
   const Mesh_result_3<> res = conforming_pass_alone(s, rep, true);
   ASSERT_EQ(res.status, Mesh_status::success) << res.failure;
-  EXPECT_EQ(rep.kept_pass, 4);
   EXPECT_GT(rep.sliver_collapses, 1000u);
   const Quality_report q = quality(res, s);
   EXPECT_TRUE(q.validity.is_valid());

@@ -1633,7 +1633,9 @@ private:
         ++changes;
         continue;
       }
-      if(m_options.collapses && !limited && ws.min_dihedral(c) < m_min_dihedral && try_collapse(ws, c, q, r))
+      // (Tried first already, on a mesh the failed moves left as it was.)
+      if(m_options.collapses && !m_options.collapses_first && !limited && ws.min_dihedral(c) < m_min_dihedral &&
+         try_collapse(ws, c, q, r))
       {
         ++changes;
         continue;

@@ -23,6 +23,7 @@ with open(out, 'w') as f:
     f.write('OFF\n%d %d 0\n' % (nv, nf))
     for k in range(nv):
         p = [float(t) for t in tok[i:i+3]]; i += 3
-        f.write('%.17g %.17g %.17g\n' % tuple(sum(R[r][c]*p[c] for c in range(3)) for r in range(3)))
+        # Left to right, as the C++ side adds (Python 3.12's sum() is compensated).
+        f.write('%.17g %.17g %.17g\n' % tuple((R[r][0]*p[0] + R[r][1]*p[1]) + R[r][2]*p[2] for r in range(3)))
     for k in range(nf):
         n = int(tok[i]); f.write(' '.join(tok[i:i+n+1]) + '\n'); i += n+1
